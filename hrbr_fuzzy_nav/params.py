@@ -1,0 +1,104 @@
+"""Parameters of the path-tracking laws: one frozen snapshot and one schema table.
+
+The schema is the single place that gives each parameter its default, unit, range and
+description; the CLI, course files and the ROS parameter layer all validate through
+:func:`validate_law_params`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+import math
+from typing import TYPE_CHECKING
+
+from hrbr_fuzzy_nav.errors import ParamError
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
+
+__all__ = ['LAW_NAMES', 'LAW_PARAM_SCHEMA', 'LawParams', 'ParamSpec', 'validate_law_params']
+
+LAW_NAMES: tuple[str, ...] = ('hrbr_fuzzy', 'pure_pursuit')
+"""The names by which a law is chosen (CLI ``--law``, node parameter ``law``)."""
+
+
+@dataclass(frozen=True, slots=True)
+class ParamSpec:
+    """One numeric parameter: name, default, unit, inclusive range and description."""
+
+    name: str
+    default: float
+    unit: str
+    min_value: float
+    max_value: float
+    description: str
+
+
+LAW_PARAM_SCHEMA: tuple[ParamSpec, ...] = (
+    ParamSpec('linear_velocity', 2.0, 'm/s', 0.0, 2.0,
+              'constant forward speed commanded on the course (PAPER.md §1)'),
+    ParamSpec('max_angular_velocity', 4.0, 'rad/s', 0.01, 10.0,
+              'the angular velocity command is saturated to ±this (PAPER.md §1)'),
+    ParamSpec('lookahead_distance', 0.5, 'm', 0.01, 10.0,
+              'pure pursuit lookahead distance L_d (PAPER.md §4)'),
+    ParamSpec('far_point_k', 0.95, '1', 0.0, 1.0,
+              'far point F = k·proj + (1−k)·B (PAPER.md §2)'),
+)
+
+
+@dataclass(frozen=True, slots=True)
+class LawParams:
+    """Validated parameters of a path-tracking law (see :data:`LAW_PARAM_SCHEMA`).
+
+    Attributes:
+        linear_velocity: constant forward speed [m/s].
+        max_angular_velocity: saturation of the yaw-rate command [rad/s].
+        lookahead_distance: pure pursuit lookahead distance [m].
+        far_point_k: far-point blend factor k [1].
+        use_textbook_pure_pursuit: use ω = v·2 sin α / L_d instead of MATLAB's ω = 2 sin α / L_d
+            (not the paper's comparator).
+    """
+
+    linear_velocity: float = 2.0
+    max_angular_velocity: float = 4.0
+    lookahead_distance: float = 0.5
+    far_point_k: float = 0.95
+    use_textbook_pure_pursuit: bool = False
+
+    def __post_init__(self) -> None:
+        validate_law_params(self)
+
+    def with_values(self, values: Mapping[str, float | bool]) -> LawParams:
+        """Return a copy with ``values`` applied (validated), for live parameter updates.
+
+        Raises:
+            ParamError: an unknown name or an invalid value.
+        """
+        known = {f.name for f in fields(self)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            msg = f'unknown law parameter(s): {", ".join(unknown)}'
+            raise ParamError(msg)
+        return replace(self, **values)  # type: ignore[arg-type]
+
+
+def validate_law_params(params: LawParams) -> None:
+    """Check every numeric field of ``params`` against :data:`LAW_PARAM_SCHEMA`.
+
+    Raises:
+        ParamError: naming the parameter, its value and the allowed range.
+    """
+    for spec in LAW_PARAM_SCHEMA:
+        value = getattr(params, spec.name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            msg = f'{spec.name} must be a number, got {value!r}'
+            raise ParamError(msg)
+        if not math.isfinite(value) or not spec.min_value <= value <= spec.max_value:
+            msg = (
+                f'{spec.name} must be in [{spec.min_value}, {spec.max_value}] {spec.unit}, '
+                f'got {value!r}'
+            )
+            raise ParamError(msg)
+    if not isinstance(params.use_textbook_pure_pursuit, bool):
+        msg = f'use_textbook_pure_pursuit must be a bool, got {params.use_textbook_pure_pursuit!r}'
+        raise ParamError(msg)

@@ -1,0 +1,71 @@
+"""Packaging for hrbr_fuzzy_nav: one ament_python ROS 2 package, two Python packages."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from setuptools import find_packages, setup
+
+PACKAGE_NAME = 'hrbr_fuzzy_nav'
+HERE = Path(__file__).resolve().parent
+
+
+def _data_tree(folder: str) -> list[tuple[str, list[str]]]:
+    """Map every file below ``folder`` to ``share/<pkg>/<folder>/...`` (colcon and pip)."""
+    entries: dict[str, list[str]] = {}
+    for path in sorted((HERE / folder).rglob('*')):
+        if path.is_file():
+            rel = path.relative_to(HERE)
+            entries.setdefault(str(Path('share', PACKAGE_NAME, rel.parent)), []).append(str(rel))
+    return sorted(entries.items())
+
+
+setup(
+    name=PACKAGE_NAME,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*', 'bench', 'bench.*']),
+    package_data={PACKAGE_NAME: ['py.typed'], 'sim_jackal': ['py.typed']},
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE_NAME]),
+        ('share/' + PACKAGE_NAME, ['package.xml']),
+        *_data_tree('config'),
+        *_data_tree('courses'),
+        *_data_tree('launch'),
+    ],
+    python_requires='>=3.10',
+    install_requires=[
+        'setuptools',
+        'numpy>=1.24',
+        'PyYAML>=6',
+        'matplotlib>=3.7',
+        'pin>=2.7',
+        'rosbags>=0.10',
+        'mcap>=1.1',
+    ],
+    extras_require={
+        'ros': [
+            'ros-jazzy-rclpy',
+            'ros-jazzy-common-interfaces',
+            'ros-jazzy-rmw-fastrtps-cpp',
+        ],
+        'test': [
+            'pytest>=8',
+            'pytest-cov>=5',
+            'pytest-timeout>=2.3',
+            'hypothesis>=6.100',
+            'ruff>=0.6',
+            'mypy>=1.11',
+            'types-PyYAML',
+        ],
+    },
+    zip_safe=True,
+    maintainer='hrbr_fuzzy_nav maintainers',
+    maintainer_email='maintainers@hrbr-fuzzy-nav.invalid',
+    description='HRBR fuzzy and pure pursuit path tracking for the Clearpath Jackal.',
+    license='MIT',
+    entry_points={
+        'console_scripts': [
+            'hrbr-nav = hrbr_fuzzy_nav.cli:entry_point',
+        ],
+    },
+)
