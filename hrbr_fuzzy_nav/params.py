@@ -35,14 +35,31 @@ class ParamSpec:
 
 
 LAW_PARAM_SCHEMA: tuple[ParamSpec, ...] = (
-    ParamSpec('linear_velocity', 2.0, 'm/s', 0.0, 2.0,
-              'constant forward speed commanded on the course (PAPER.md §1)'),
-    ParamSpec('max_angular_velocity', 4.0, 'rad/s', 0.01, 10.0,
-              'the angular velocity command is saturated to ±this (PAPER.md §1)'),
-    ParamSpec('lookahead_distance', 0.5, 'm', 0.01, 10.0,
-              'pure pursuit lookahead distance L_d (PAPER.md §4)'),
-    ParamSpec('far_point_k', 0.95, '1', 0.0, 1.0,
-              'far point F = k·proj + (1−k)·B (PAPER.md §2)'),
+    ParamSpec(
+        'linear_velocity',
+        2.0,
+        'm/s',
+        0.0,
+        2.0,
+        'constant forward speed commanded on the course (PAPER.md §1)',
+    ),
+    ParamSpec(
+        'max_angular_velocity',
+        4.0,
+        'rad/s',
+        0.01,
+        10.0,
+        'the angular velocity command is saturated to ±this (PAPER.md §1)',
+    ),
+    ParamSpec(
+        'lookahead_distance',
+        0.5,
+        'm',
+        0.01,
+        10.0,
+        'pure pursuit lookahead distance L_d (PAPER.md §4)',
+    ),
+    ParamSpec('far_point_k', 0.95, '1', 0.0, 1.0, 'far point F = k·proj + (1−k)·B (PAPER.md §2)'),
 )
 
 
@@ -99,6 +116,7 @@ def validate_law_params(params: LawParams) -> None:
                 f'got {value!r}'
             )
             raise ParamError(msg)
-    if not isinstance(params.use_textbook_pure_pursuit, bool):
-        msg = f'use_textbook_pure_pursuit must be a bool, got {params.use_textbook_pure_pursuit!r}'
+    textbook: object = params.use_textbook_pure_pursuit
+    if not isinstance(textbook, bool):
+        msg = f'use_textbook_pure_pursuit must be a bool, got {textbook!r}'
         raise ParamError(msg)

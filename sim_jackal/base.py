@@ -50,7 +50,9 @@ class VehicleModel(Protocol):
     def reset(self, *, x_m: float, y_m: float, yaw_rad: float) -> VehicleState:
         """Put the vehicle at rest at the given pose, time 0, with an empty delay line."""
 
-    def step(self, linear_vel_cmd: float, angular_vel_cmd: float, duration_s: float) -> VehicleState:
+    def step(
+        self, linear_vel_cmd: float, angular_vel_cmd: float, duration_s: float
+    ) -> VehicleState:
         """Apply the command [m/s, rad/s] for ``duration_s`` [s] and return the new state."""
 
     @property
