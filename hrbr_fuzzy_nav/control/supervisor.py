@@ -1,0 +1,167 @@
+"""The controller node's decisions as a pure state machine: when to track and when to stop.
+
+The ROS node feeds it odometry (already converted, or the reason it could not be) and asks
+for a command; every safety rule of the controller lives here, so it is tested without ROS:
+
+* no odometry yet → ``waiting``, zero command;
+* odometry older than ``odom_timeout_s`` (by receive time) → ``stopped``, zero command;
+* odometry that cannot be used (NaN, a quaternion that cannot be normalised) → ``stopped``;
+* odometry stamped at or before the last accepted stamp (duplicate, out of order) → ignored;
+* the law raises :class:`~hrbr_fuzzy_nav.errors.ControlError` → ``stopped``;
+* the course is complete → ``complete``, zero command from then on;
+* a non-finite command is never returned: it becomes zero and ``stopped``.
+
+Tracking resumes by itself when good, fresh odometry returns (the Jackal's own command timeout
+behaves the same way), except after ``complete``, which only :meth:`Supervisor.reset` clears.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import enum
+import math
+from typing import TYPE_CHECKING
+
+from hrbr_fuzzy_nav.errors import ControlError, ParamError
+from hrbr_fuzzy_nav.types import Command
+
+if TYPE_CHECKING:
+    from hrbr_fuzzy_nav.control.base import Diagnostics, PathTracker
+    from hrbr_fuzzy_nav.types import FloatArray, Pose2D
+
+__all__ = ['STOP_COMMAND', 'Status', 'Supervisor', 'SupervisorOutput']
+
+STOP_COMMAND = Command(0.0, 0.0)
+
+
+class Status(enum.Enum):
+    """The controller's state, as published on its status topic."""
+
+    WAITING = 'waiting'
+    RUNNING = 'running'
+    COMPLETE = 'complete'
+    STOPPED = 'stopped'
+
+
+@dataclass(frozen=True, slots=True)
+class SupervisorOutput:
+    """The command to publish and why.
+
+    Attributes:
+        command: what to send (zero unless ``status`` is RUNNING).
+        status: the state after this decision.
+        reason: why the robot is not tracking (empty while RUNNING).
+        diagnostics: the law's diagnostics when it was stepped, else None.
+        changed: ``status`` or ``reason`` differs from the previous decision.
+    """
+
+    command: Command
+    status: Status
+    reason: str
+    diagnostics: Diagnostics | None
+    changed: bool
+
+
+class Supervisor:
+    """Gate a :class:`PathTracker` with the controller's safety rules (module docstring).
+
+    Args:
+        law: the law; it is reset here for ``waypoints``.
+        waypoints: the course, shape (N, 2) [m].
+        odom_timeout_s: odometry older than this stops the robot [s], > 0.
+
+    Raises:
+        ParamError: ``odom_timeout_s`` is not a positive finite number.
+    """
+
+    def __init__(self, law: PathTracker, waypoints: FloatArray, *, odom_timeout_s: float) -> None:
+        if not math.isfinite(odom_timeout_s) or odom_timeout_s <= 0.0:
+            msg = f'odom_timeout must be > 0 s, got {odom_timeout_s!r}'
+            raise ParamError(msg)
+        self.law = law
+        self.waypoints = waypoints
+        self.odom_timeout_s = odom_timeout_s
+        self.ignored_stamps = 0
+        self.rejected_odometry = 0
+        self.reset()
+
+    def reset(self) -> None:
+        """Restart the course: reset the law, forget odometry and completion."""
+        self.law.reset(self.waypoints)
+        self._pose: Pose2D | None = None
+        self._stamp_s = -math.inf
+        self._received_s = -math.inf
+        self._fresh = False
+        self._bad_reason = ''
+        self._complete = False
+        self._last: tuple[Status, str] | None = None
+
+    def odometry(self, pose: Pose2D, *, stamp_s: float, received_s: float) -> bool:
+        """Offer a converted odometry sample; return False if it was ignored (stale stamp).
+
+        Args:
+            pose: the robot pose from the message.
+            stamp_s: the message's header stamp [s].
+            received_s: when it arrived, on the clock used for :meth:`decide` [s].
+        """
+        if not (math.isfinite(pose.x) and math.isfinite(pose.y) and math.isfinite(pose.yaw)):
+            self.bad_odometry('odometry pose is not finite', received_s=received_s)
+            return False
+        if stamp_s <= self._stamp_s:
+            self.ignored_stamps += 1
+            return False
+        self._pose = pose
+        self._stamp_s = stamp_s
+        self._received_s = received_s
+        self._fresh = True
+        self._bad_reason = ''
+        return True
+
+    def bad_odometry(self, reason: str, *, received_s: float) -> None:  # noqa: ARG002
+        """Record odometry that could not be used; the robot stops until good odometry returns."""
+        self.rejected_odometry += 1
+        self._bad_reason = reason
+        self._fresh = False
+
+    @property
+    def has_new_odometry(self) -> bool:
+        """Whether a sample arrived since the last :meth:`decide` (per-message control)."""
+        return self._fresh
+
+    def decide(self, now_s: float) -> SupervisorOutput:
+        """Return the command for time ``now_s`` [s] (the receive clock of :meth:`odometry`)."""
+        self._fresh = False
+        diagnostics: Diagnostics | None = None
+        command = STOP_COMMAND
+        if self._complete:
+            status, reason = Status.COMPLETE, 'course complete'
+        elif self._bad_reason:
+            status, reason = Status.STOPPED, self._bad_reason
+        elif self._pose is None:
+            status, reason = Status.WAITING, 'waiting for odometry'
+        elif now_s - self._received_s > self.odom_timeout_s:
+            age_s = now_s - self._received_s
+            status = Status.STOPPED
+            reason = (
+                f'odometry timeout: last message {age_s:.3f} s old (> {self.odom_timeout_s} s)'
+            )
+        else:
+            status, reason, command, diagnostics = self._track(self._pose, self._stamp_s)
+        changed = self._last != (status, reason)
+        self._last = (status, reason)
+        return SupervisorOutput(command, status, reason, diagnostics, changed)
+
+    def _track(
+        self, pose: Pose2D, stamp_s: float
+    ) -> tuple[Status, str, Command, Diagnostics | None]:
+        try:
+            command = self.law.step(pose, stamp_s)
+        except ControlError as err:
+            return Status.STOPPED, f'control law failed: {err}', STOP_COMMAND, None
+        diagnostics = self.law.diagnostics
+        if diagnostics.complete:
+            self._complete = True
+            return Status.COMPLETE, 'course complete', STOP_COMMAND, diagnostics
+        if not (math.isfinite(command.linear_vel) and math.isfinite(command.angular_vel)):
+            return Status.STOPPED, 'control law returned a non-finite command', STOP_COMMAND, None
+        return Status.RUNNING, '', command, diagnostics

@@ -1,0 +1,54 @@
+"""Packaging checks in place of ament_xmllint/ament_copyright (not installable from PyPI here).
+
+They keep the ament_python package buildable with colcon: a well-formed format-3 manifest with
+the runtime dependencies, the ament index marker, and setup.cfg's script directories that
+``ros2 run`` looks in.
+"""
+
+from __future__ import annotations
+
+import configparser
+from pathlib import Path
+import xml.etree.ElementTree as ET
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = 'hrbr_fuzzy_nav'
+
+pytestmark = pytest.mark.linter
+
+
+def test_package_xml_is_format_3_ament_python_with_runtime_deps() -> None:
+    root = ET.parse(ROOT / 'package.xml').getroot()  # noqa: S314 - our own file
+    assert root.tag == 'package'
+    assert root.get('format') == '3'
+    assert root.findtext('name') == PACKAGE
+    assert root.findtext('export/build_type') == 'ament_python'
+    deps = {element.text for element in root.findall('exec_depend')}
+    for needed in ('rclpy', 'nav_msgs', 'geometry_msgs', 'std_msgs', 'std_srvs', 'rosgraph_msgs'):
+        assert needed in deps, f'package.xml lacks <exec_depend>{needed}</exec_depend>'
+
+
+def test_package_xml_version_matches_setup_and_module() -> None:
+    from hrbr_fuzzy_nav import __version__
+
+    root = ET.parse(ROOT / 'package.xml').getroot()  # noqa: S314 - our own file
+    assert root.findtext('version') == __version__
+    assert f"version='{__version__}'" in (ROOT / 'setup.py').read_text(encoding='utf-8')
+
+
+def test_ament_index_marker_and_script_dirs() -> None:
+    assert (ROOT / 'resource' / PACKAGE).is_file()
+    config = configparser.ConfigParser()
+    config.read(ROOT / 'setup.cfg')
+    assert config['develop']['script_dir'] == f'$base/lib/{PACKAGE}'
+    assert config['install']['install_scripts'] == f'$base/lib/{PACKAGE}'
+
+
+def test_every_module_has_a_docstring_and_future_annotations() -> None:
+    for package in (PACKAGE, 'sim_jackal'):
+        for path in sorted((ROOT / package).rglob('*.py')):
+            text = path.read_text(encoding='utf-8')
+            assert text.startswith('"""'), f'{path}: module docstring must come first'
+            assert 'from __future__ import annotations' in text, f'{path}: needs future import'
