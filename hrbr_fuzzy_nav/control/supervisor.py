@@ -128,6 +128,20 @@ class Supervisor:
         """Whether a sample arrived since the last :meth:`decide` (per-message control)."""
         return self._fresh
 
+    def watchdog(self, now_s: float) -> SupervisorOutput | None:
+        """Return a stop decision if the robot must not be tracking at ``now_s``, else None.
+
+        Called from a timer when control runs once per odometry message, so a silent
+        odometry source still stops the robot without stepping the law on an old pose.
+        """
+        tracking = (
+            self._pose is not None
+            and not self._complete
+            and not self._bad_reason
+            and now_s - self._received_s <= self.odom_timeout_s
+        )
+        return None if tracking else self.decide(now_s)
+
     def decide(self, now_s: float) -> SupervisorOutput:
         """Return the command for time ``now_s`` [s] (the receive clock of :meth:`odometry`)."""
         self._fresh = False

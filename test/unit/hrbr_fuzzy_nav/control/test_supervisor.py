@@ -152,3 +152,19 @@ def test_non_finite_command_never_leaves() -> None:
 def test_invalid_timeout_is_refused(timeout: float) -> None:
     with pytest.raises(ParamError, match='odom_timeout'):
         Supervisor(ScriptedLaw(), WAYPOINTS, odom_timeout_s=timeout)
+
+
+def test_watchdog_only_speaks_when_the_robot_must_stop() -> None:
+    sup, law = make()
+    waiting = sup.watchdog(now_s=0.0)
+    assert waiting is not None
+    assert waiting.status is Status.WAITING
+    sup.odometry(Pose2D(1.0, 0.0, 0.0), stamp_s=1.0, received_s=1.0)
+    sup.decide(now_s=1.0)
+    assert sup.watchdog(now_s=1.2) is None
+    assert len(law.steps) == 1  # the watchdog never steps the law
+    stopped = sup.watchdog(now_s=1.6)
+    assert stopped is not None
+    assert stopped.status is Status.STOPPED
+    assert stopped.command == STOP_COMMAND
+    assert len(law.steps) == 1
