@@ -100,7 +100,8 @@ def _closest_point_on_segment(  # noqa: PLR0917 - plain floats keep the hot loop
 
     The arithmetic follows MATLAB's ``closestPointOnLine``: the parameter t is measured from b,
     t = (b − a)·(b − p) / |b − a|², clamped (t > 1 → a, t < 0 → b); a degenerate segment
-    (a == b exactly) gives a.
+    (a == b exactly) gives a. So does a segment whose |b − a|² underflows to 0, where MATLAB
+    would divide by zero and return NaN.
 
     Args:
         ax: segment start x [m].
@@ -113,11 +114,12 @@ def _closest_point_on_segment(  # noqa: PLR0917 - plain floats keep the hot loop
     Returns:
         (x, y, distance) of the closest point [m].
     """
-    if ax == bx and ay == by:
-        return ax, ay, math.hypot(px - ax, py - ay)
     v12x = bx - ax
     v12y = by - ay
-    t = (v12x * (bx - px) + v12y * (by - py)) / (v12x * v12x + v12y * v12y)
+    length_sq = v12x * v12x + v12y * v12y
+    if length_sq == 0.0:  # a == b, or a segment so short that |b − a|² underflows
+        return ax, ay, math.hypot(px - ax, py - ay)
+    t = (v12x * (bx - px) + v12y * (by - py)) / length_sq
     if t > 1.0:
         cx, cy = ax, ay
     elif t < 0.0:
