@@ -9,6 +9,7 @@ from __future__ import annotations
 
 __all__ = [
     'BagError',
+    'BagInputError',
     'ControlError',
     'CourseError',
     'FisError',
@@ -40,6 +41,13 @@ class ParamError(InputError):
 
 class BagError(HrbrFuzzyNavError):
     """A bag cannot be read or holds none of the messages needed."""
+
+
+class BagInputError(BagError, InputError):
+    """A bag given as input is unusable; the message names the path. The CLI exits 2.
+
+    Missing, not a bag, without the topic asked for, or (for writing) existing already.
+    """
 
 
 class ControlError(HrbrFuzzyNavError):
