@@ -1,0 +1,227 @@
+"""The segment tracker: which segment is active, and the five error signals (PAPER.md §2).
+
+For the active segment i, A = w[i] is the waypoint last passed and B = w[i+1] the target; C is
+the waypoint after B, or for the last segment B + 1 m along A→B. For the robot R with heading
+θ_R:
+
+* proj = A + s·(B − A), the orthogonal projection of R on the line AB, with the progress
+  s = (R − A)·(B − A) / |B − A|²;
+* the target advances while s > 1 (several segments in one update if need be); the course is
+  complete when s > 1 on the last segment, and stays complete until :meth:`reset`;
+* dist_err_line = |R − proj|·sign((Rx−Ax)(By−Ay) − (Ry−Ay)(Bx−Ax)), **positive when R is to
+  the right of A→B** (the authors' sign, see :mod:`hrbr_fuzzy_nav.types`);
+* dist_err_target = |B − R|;
+* F = k·proj + (1 − k)·B, the far point (paper eq. 23), k = ``far_point_k``;
+* θ_far = ∠(F − R) − θ_R, θ_near = ∠(B − A) − θ_R, θ_lookahead = ∠(C − B) − θ_R, each
+  wrapped to (−π, π].
+
+Plain ``math`` on floats: one update costs a few microseconds, since it runs every control
+step and once per sample when a run is scored.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+from typing import TYPE_CHECKING
+
+from hrbr_fuzzy_nav.errors import ControlError, ParamError
+from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
+from hrbr_fuzzy_nav.geometry.course import check_waypoints
+from hrbr_fuzzy_nav.types import TrackingErrors
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from hrbr_fuzzy_nav.types import Pose2D
+
+__all__ = [
+    'LAST_SEGMENT_EXTENSION_M',
+    'SegmentTracker',
+    'TrackingState',
+    'nearest_segment',
+]
+
+LAST_SEGMENT_EXTENSION_M = 1.0
+"""For the last segment, C = B + this distance along A→B [m] (PAPER.md §2)."""
+
+
+@dataclass(frozen=True, slots=True)
+class TrackingState:
+    """What the tracker found for one pose.
+
+    Attributes:
+        errors: the five error signals of PAPER.md §2.
+        segment: index i of the active segment, A = w[i], B = w[i+1].
+        progress: s along A→B [1] (0 at A, 1 at B; > 1 only once the course is complete).
+        proj: the projection of R on the line AB, (x, y) [m].
+        far_point: the far point F, (x, y) [m].
+        complete: the last segment's s exceeded 1 (now or at an earlier update).
+    """
+
+    errors: TrackingErrors
+    segment: int
+    progress: float
+    proj: tuple[float, float]
+    far_point: tuple[float, float]
+    complete: bool
+
+
+def _clamped_distance_sq(
+    px: float, py: float, a: tuple[float, float], b: tuple[float, float]
+) -> float:
+    """Squared distance from (px, py) to the segment [a, b] [m²]."""
+    (ax, ay), (bx, by) = a, b
+    dx, dy = bx - ax, by - ay
+    t = ((px - ax) * dx + (py - ay) * dy) / (dx * dx + dy * dy)
+    t = min(1.0, max(0.0, t))
+    ex, ey = ax + t * dx - px, ay + t * dy - py
+    return ex * ex + ey * ey
+
+
+def nearest_segment(waypoints: npt.ArrayLike, x: float, y: float) -> int:
+    """Return the index i of the segment [w_i, w_{i+1}] closest to the point (x, y).
+
+    Distances are to the segment itself (the projection clamped to its ends); on a tie the
+    lowest index wins, so a closed course whose start equals its end picks segment 0.
+
+    Args:
+        waypoints: shape (N, 2), N ≥ 2 [m].
+        x: point x [m].
+        y: point y [m].
+
+    Returns:
+        The segment index, 0 ≤ i ≤ N − 2.
+
+    Raises:
+        CourseError: invalid waypoints.
+        ControlError: a non-finite point.
+    """
+    if not (math.isfinite(x) and math.isfinite(y)):
+        msg = f'nearest_segment: the point must be finite, got ({x!r}, {y!r})'
+        raise ControlError(msg)
+    points = [(float(px), float(py)) for px, py in check_waypoints(waypoints).tolist()]
+    best, best_index = math.inf, 0
+    for index in range(len(points) - 1):
+        dist_sq = _clamped_distance_sq(x, y, points[index], points[index + 1])
+        if dist_sq < best:
+            best, best_index = dist_sq, index
+    return best_index
+
+
+class SegmentTracker:
+    """Stateful segment tracking over a waypoint list (PAPER.md §2; module doc).
+
+    Args:
+        waypoints: shape (N, 2), N ≥ 2, no zero-length segment [m].
+        far_point_k: k of F = k·proj + (1 − k)·B, in [0, 1] (PAPER.md §1: 0.95).
+        start_at_nearest: on the first update after construction or :meth:`reset`, start at the
+            segment nearest the robot (:func:`nearest_segment`) instead of segment 0 — for a
+            controller restarted mid-course.
+
+    Raises:
+        CourseError: invalid waypoints.
+        ParamError: ``far_point_k`` outside [0, 1].
+    """
+
+    def __init__(
+        self,
+        waypoints: npt.ArrayLike,
+        *,
+        far_point_k: float = 0.95,
+        start_at_nearest: bool = False,
+    ) -> None:
+        self.waypoints = check_waypoints(waypoints)
+        if not (math.isfinite(far_point_k) and 0.0 <= far_point_k <= 1.0):
+            msg = f'far_point_k must be in [0, 1], got {far_point_k!r}'
+            raise ParamError(msg)
+        self.far_point_k = float(far_point_k)
+        self.start_at_nearest = start_at_nearest
+        self._points: list[tuple[float, float]] = [
+            (float(x), float(y)) for x, y in self.waypoints.tolist()
+        ]
+        self._last = len(self._points) - 2
+        self._segment = 0
+        self._complete = False
+        self._started = False
+
+    @property
+    def segment(self) -> int:
+        """Index of the active segment."""
+        return self._segment
+
+    @property
+    def complete(self) -> bool:
+        """Whether the course has been completed."""
+        return self._complete
+
+    def reset(self) -> None:
+        """Start over at segment 0 (or at the nearest segment, with ``start_at_nearest``)."""
+        self._segment = 0
+        self._complete = False
+        self._started = False
+
+    def _progress(self, index: int, rx: float, ry: float) -> float:
+        (ax, ay), (bx, by) = self._points[index], self._points[index + 1]
+        dx, dy = bx - ax, by - ay
+        return ((rx - ax) * dx + (ry - ay) * dy) / (dx * dx + dy * dy)
+
+    def update(self, pose: Pose2D) -> TrackingState:
+        """Advance the segment for ``pose`` and return the error signals.
+
+        Args:
+            pose: the robot pose ([m], [rad]).
+
+        Returns:
+            The tracking state for this pose.
+
+        Raises:
+            ControlError: a NaN or infinite pose component.
+        """
+        rx, ry, yaw = pose.x, pose.y, pose.yaw
+        if not (math.isfinite(rx) and math.isfinite(ry) and math.isfinite(yaw)):
+            msg = f'pose must be finite, got x={rx!r}, y={ry!r}, yaw={yaw!r}'
+            raise ControlError(msg)
+        if not self._started:
+            self._started = True
+            if self.start_at_nearest:
+                self._segment = nearest_segment(self.waypoints, rx, ry)
+        index = self._segment
+        s = self._progress(index, rx, ry)
+        while s > 1.0 and not self._complete:
+            if index < self._last:
+                index += 1
+                s = self._progress(index, rx, ry)
+            else:
+                self._complete = True
+        self._segment = index
+        return self._state(index, s, rx, ry, yaw)
+
+    def _state(self, index: int, s: float, rx: float, ry: float, yaw: float) -> TrackingState:
+        (ax, ay), (bx, by) = self._points[index], self._points[index + 1]
+        dx, dy = bx - ax, by - ay
+        if index < self._last:
+            cx, cy = self._points[index + 2]
+        else:
+            scale = LAST_SEGMENT_EXTENSION_M / math.hypot(dx, dy)
+            cx, cy = bx + scale * dx, by + scale * dy
+        px, py = ax + s * dx, ay + s * dy
+        cross = (rx - ax) * dy - (ry - ay) * dx
+        dist_err_line = math.copysign(math.hypot(rx - px, ry - py), cross) if cross else 0.0
+        k = self.far_point_k
+        fx, fy = k * px + (1.0 - k) * bx, k * py + (1.0 - k) * by
+        errors = TrackingErrors(
+            dist_err_line=dist_err_line,
+            theta_far=wrap_to_pi(math.atan2(fy - ry, fx - rx) - yaw),
+            theta_near=wrap_to_pi(math.atan2(dy, dx) - yaw),
+            theta_lookahead=wrap_to_pi(math.atan2(cy - by, cx - bx) - yaw),
+            dist_err_target=math.hypot(bx - rx, by - ry),
+        )
+        return TrackingState(
+            errors=errors,
+            segment=index,
+            progress=s,
+            proj=(px, py),
+            far_point=(fx, fy),
+            complete=self._complete,
+        )
