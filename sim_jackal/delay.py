@@ -31,17 +31,25 @@ class CommandDelay:
         self.delay_s = delay_s
         self._pending: deque[tuple[float, float, float]] = deque()
         self._active: tuple[float, float] = (0.0, 0.0)
+        self._last_push_s = -math.inf
 
     def reset(self) -> None:
         """Drop every pending command and command rest."""
         self._pending.clear()
         self._active = (0.0, 0.0)
+        self._last_push_s = -math.inf
 
     def push(self, t_s: float, linear_vel: float, angular_vel: float) -> None:
-        """Record a command given at time ``t_s`` [s]; times must not decrease."""
-        if self._pending and t_s < self._pending[-1][0] - self.delay_s:
-            msg = f'command time went backwards: {t_s} after {self._pending[-1][0] - self.delay_s}'
+        """Record a command given at time ``t_s`` [s]; times must not decrease.
+
+        Raises:
+            SimConfigError: ``t_s`` is earlier than the previous command's time (also once that
+                command has been released) or not finite.
+        """
+        if not math.isfinite(t_s) or t_s < self._last_push_s:
+            msg = f'command time went backwards or is not finite: {t_s} after {self._last_push_s}'
             raise SimConfigError(msg)
+        self._last_push_s = t_s
         self._pending.append((t_s + self.delay_s, linear_vel, angular_vel))
 
     def active(self, t_s: float) -> tuple[float, float]:
