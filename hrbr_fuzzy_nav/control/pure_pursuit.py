@@ -50,6 +50,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hrbr_fuzzy_nav.errors import ControlError, ParamError
+from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.types import FloatArray
@@ -60,7 +61,6 @@ SQRT_EPS = math.sqrt(sys.float_info.epsilon)
 """MATLAB's ``sqrt(eps)`` = 1.4901161193847656e−08, the tolerance of the α ≈ π rule."""
 
 _PI = math.pi
-_TWO_PI = 2.0 * math.pi
 
 
 @dataclass(frozen=True, slots=True)
@@ -128,16 +128,6 @@ def _closest_point_on_segment(  # noqa: PLR0917 - plain floats keep the hot loop
         cx = t * ax + (1.0 - t) * bx
         cy = t * ay + (1.0 - t) * by
     return cx, cy, math.hypot(px - cx, py - cy)
-
-
-def _wrap_to_pi(angle_rad: float) -> float:
-    """Wrap ``angle_rad`` to (−π, π] (PAPER.md §4.4; MATLAB's own range is [−π, π])."""
-    if -_PI < angle_rad <= _PI:
-        return angle_rad
-    shifted = (angle_rad + _PI) % _TWO_PI  # in [0, 2π]
-    if shifted == 0.0:
-        return _PI
-    return shifted - _PI
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -358,7 +348,7 @@ class PurePursuit:
         self, x_m: float, y_m: float, yaw_rad: float, look_x: float, look_y: float
     ) -> PurePursuitOutput:
         """Apply ω = 2 sin α / L_d, the α ≈ π rule and the saturation (PAPER.md §4.4)."""
-        alpha = _wrap_to_pi(math.atan2(look_y - y_m, look_x - x_m) - yaw_rad)
+        alpha = wrap_to_pi(math.atan2(look_y - y_m, look_x - x_m) - yaw_rad)
         curvature = 2.0 * math.sin(alpha) / self.lookahead_distance
         if abs(abs(alpha) - _PI) < SQRT_EPS:
             # MATLAB: w = sign(w); sign(0) = 0 (unreachable for finite doubles, kept for fidelity).
