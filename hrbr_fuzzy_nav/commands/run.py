@@ -1,0 +1,144 @@
+"""``hrbr-nav run``: one closed-loop course in this process, scored, optionally plotted."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+import sys
+from typing import TYPE_CHECKING
+
+from hrbr_fuzzy_nav.params import LAW_NAMES
+
+if TYPE_CHECKING:
+    from hrbr_fuzzy_nav.runner import RunResult
+
+__all__ = ['add_law_arguments', 'add_model_arguments', 'format_score_table', 'register']
+
+MODEL_NAMES = ('kinematic', 'dynamic')
+
+
+def add_law_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the law options shared by ``run`` and the commands built on it."""
+    parser.add_argument('--course', default='course2_c', help='shipped course name or YAML path')
+    parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='control law')
+    parser.add_argument(
+        '--speed',
+        type=float,
+        default=None,
+        help="linear velocity [m/s] (default: the course's speed)",
+    )
+    parser.add_argument(
+        '--max-angular-velocity',
+        type=float,
+        default=4.0,
+        help='ω saturation [rad/s] (default 4.0)',
+    )
+    parser.add_argument(
+        '--lookahead-distance',
+        type=float,
+        default=0.5,
+        help='pure pursuit lookahead [m] (default 0.5)',
+    )
+    parser.add_argument(
+        '--far-point-k', type=float, default=0.95, help='far point factor k (default 0.95)'
+    )
+    parser.add_argument(
+        '--fis',
+        type=Path,
+        default=None,
+        help='.fis file for hrbr_fuzzy (default: the shipped controller)',
+    )
+    parser.add_argument(
+        '--textbook-pure-pursuit',
+        action='store_true',
+        help='ω = v·2 sin α / L_d instead of MATLAB (not the paper)',
+    )
+
+
+def add_model_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the vehicle-model and loop-rate options."""
+    parser.add_argument(
+        '--model',
+        choices=MODEL_NAMES,
+        default='kinematic',
+        help='vehicle model (default kinematic; dynamic = Pinocchio)',
+    )
+    parser.add_argument(
+        '--rate',
+        type=float,
+        default=50.0,
+        help='control rate [Hz] (default 50, the Jackal odometry rate)',
+    )
+    parser.add_argument(
+        '--delay',
+        type=float,
+        default=None,
+        help='command delay [s] (default: the model config, 0.075)',
+    )
+    parser.add_argument(
+        '--vehicle-config',
+        type=Path,
+        default=None,
+        help='vehicle config YAML (default: the shipped one for the model)',
+    )
+    parser.add_argument(
+        '--max-time', type=float, default=None, help='stop after this much simulated time [s]'
+    )
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``run`` to the ``hrbr-nav`` parser."""
+    parser = subparsers.add_parser(
+        'run',
+        help='drive a course in-process and print its score',
+        description='Drive a course with a law on a simulated vehicle, in this process.',
+    )
+    add_law_arguments(parser)
+    add_model_arguments(parser)
+    parser.add_argument('--plot', type=Path, default=None, help='write a PNG of the run')
+    parser.add_argument('--json', action='store_true', help='print the metrics as one JSON object')
+    parser.add_argument('--trace', type=Path, default=None, help='write a per-step CSV trace')
+    parser.set_defaults(handler=run_command)
+
+
+def format_score_table(result: RunResult) -> str:
+    """Format a run's headline metrics as aligned text lines."""
+    s = result.score
+    lines = [
+        f'course {result.course}  law {result.law}  model {result.model}  '
+        f'rate {result.control_rate_hz:g} Hz',
+        f'  completed            {s.completed}',
+        f'  RMSE (paper)         {s.rmse_m:.4f} m',
+        f'  max error (paper)    {s.max_error_m:.4f} m',
+        f'  CCT (paper)          {s.cct_s:.4f} s',
+        f'  completion time      {s.completion_time_s:.3f} s',
+        f'  RMSE time-weighted   {s.rmse_time_weighted_m:.4f} m',
+        f'  RMS nearest-point    {s.rms_nearest_m:.4f} m',
+        f'  saturation fraction  {s.saturation_fraction:.3f}',
+        f'  sim / wall time      {result.sim_time_s:.2f} s / {result.wall_time_s:.2f} s',
+    ]
+    return '\n'.join(lines)
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """Run ``hrbr-nav run``."""
+    from hrbr_fuzzy_nav.experiment import RunSpec, execute_run  # noqa: PLC0415 - lazy import
+
+    spec = RunSpec.from_args(args)
+    result = execute_run(spec, show_progress=not args.json)
+    if args.trace is not None:
+        from hrbr_fuzzy_nav.runner import write_trace_csv  # noqa: PLC0415
+
+        write_trace_csv(result, args.trace)
+    if args.plot is not None:
+        from hrbr_fuzzy_nav.experiment import plot_results  # noqa: PLC0415
+
+        plot_results(spec.course_name, [result], args.plot)
+    if args.json:
+        print(json.dumps(result.to_dict(), sort_keys=True))
+    else:
+        print(format_score_table(result))
+        if args.plot is not None:
+            print(f'plot: {args.plot}', file=sys.stderr)
+    return 0

@@ -1,0 +1,168 @@
+"""One run described as plain data (:class:`RunSpec`) and executed anywhere.
+
+A :class:`RunSpec` is small and picklable, so the same description runs in this process
+(``hrbr-nav run``), in worker processes or on a Dask cluster (``hrbr-nav compare``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from hrbr_fuzzy_nav.params import LawParams
+
+if TYPE_CHECKING:
+    import argparse
+    from collections.abc import Callable, Sequence
+
+    from hrbr_fuzzy_nav.runner import RunResult
+
+__all__ = ['RunSpec', 'execute_run', 'plot_results']
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """Everything that defines one closed-loop run.
+
+    Attributes:
+        course_name: shipped course name or course file path.
+        law: ``hrbr_fuzzy`` or ``pure_pursuit``.
+        model: ``kinematic`` or ``dynamic``.
+        speed_mps: commanded speed [m/s]; the course's speed if None.
+        max_angular_velocity: ω saturation [rad/s].
+        lookahead_distance: pure pursuit lookahead [m].
+        far_point_k: far point factor [1].
+        use_textbook_pure_pursuit: the textbook pure pursuit variant (not the paper's).
+        fis_path: a ``.fis`` file for ``hrbr_fuzzy``; the shipped controller if None.
+        control_rate_hz: control rate [Hz].
+        delay_s: command delay [s]; the vehicle config's if None.
+        vehicle_config: vehicle config file; the shipped one if None.
+        max_time_s: simulated time limit [s]; a multiple of the course time if None.
+    """
+
+    course_name: str
+    law: str
+    model: str = 'kinematic'
+    speed_mps: float | None = None
+    max_angular_velocity: float = 4.0
+    lookahead_distance: float = 0.5
+    far_point_k: float = 0.95
+    use_textbook_pure_pursuit: bool = False
+    fis_path: str | None = None
+    control_rate_hz: float = 50.0
+    delay_s: float | None = None
+    vehicle_config: str | None = None
+    max_time_s: float | None = None
+
+    @classmethod
+    def from_args(cls, args: argparse.Namespace) -> RunSpec:
+        """Build a spec from the options of ``add_law_arguments``/``add_model_arguments``."""
+        return cls(
+            course_name=str(args.course),
+            law=args.law,
+            model=args.model,
+            speed_mps=args.speed,
+            max_angular_velocity=args.max_angular_velocity,
+            lookahead_distance=args.lookahead_distance,
+            far_point_k=args.far_point_k,
+            use_textbook_pure_pursuit=args.textbook_pure_pursuit,
+            fis_path=None if args.fis is None else str(args.fis),
+            control_rate_hz=args.rate,
+            delay_s=args.delay,
+            vehicle_config=None if args.vehicle_config is None else str(args.vehicle_config),
+            max_time_s=args.max_time,
+        )
+
+    def to_dict(self) -> dict[str, object]:
+        """Return the spec as a JSON-ready mapping."""
+        return asdict(self)
+
+
+def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
+    """Load the course, build the law and the vehicle, and run the closed loop.
+
+    Args:
+        spec: what to run.
+        show_progress: draw a progress bar on stderr (only when it is a terminal).
+
+    Raises:
+        CourseError: the course cannot be loaded.
+        ParamError: a law parameter is out of range.
+        SimConfigError: a vehicle parameter is invalid.
+    """
+    from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415 - keeps imports light
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.runner import default_max_time_s, run_course  # noqa: PLC0415
+    from sim_jackal.models import make_vehicle  # noqa: PLC0415
+
+    course = load_course(spec.course_name)
+    speed_mps = course.speed_mps if spec.speed_mps is None else spec.speed_mps
+    params = LawParams(
+        linear_velocity=speed_mps,
+        max_angular_velocity=spec.max_angular_velocity,
+        lookahead_distance=spec.lookahead_distance,
+        far_point_k=spec.far_point_k,
+        use_textbook_pure_pursuit=spec.use_textbook_pure_pursuit,
+    )
+    law = make_law(spec.law, params, fis_path=spec.fis_path)
+    vehicle = make_vehicle(
+        spec.model,
+        delay_s=spec.delay_s,
+        config_path=None if spec.vehicle_config is None else Path(spec.vehicle_config),
+    )
+    limit_s = (
+        spec.max_time_s if spec.max_time_s is not None else default_max_time_s(course, speed_mps)
+    )
+
+    def run(on_progress: Callable[[float], None] | None) -> RunResult:
+        return run_course(
+            course,
+            law,
+            vehicle,
+            speed_mps=speed_mps,
+            max_angular_velocity=spec.max_angular_velocity,
+            far_point_k=spec.far_point_k,
+            control_rate_hz=spec.control_rate_hz,
+            max_time_s=limit_s,
+            on_progress=on_progress,
+        )
+
+    if not show_progress:
+        return run(None)
+    from tqdm import tqdm  # noqa: PLC0415
+
+    nominal_s = min(limit_s, course.length_m / max(speed_mps, 0.1))
+    with tqdm(
+        total=round(nominal_s, 1),
+        unit='sim s',
+        desc=f'{course.name} {spec.law}',
+        disable=None,
+        leave=False,
+        bar_format='{l_bar}{bar}| {n:.1f}/{total:.1f} sim s',
+    ) as bar:
+
+        def progress(t_s: float) -> None:
+            bar.update(min(t_s, nominal_s) - bar.n)
+
+        return run(progress)
+
+
+def plot_results(course_name: str, results: Sequence[RunResult], out_path: Path) -> None:
+    """Draw the course, each run's trajectory and ω(t) into one PNG."""
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.plotting import PlotRun, plot_runs  # noqa: PLC0415
+
+    course = load_course(course_name)
+    runs = [
+        PlotRun(
+            label=f'{r.law} (RMSE {r.score.rmse_m:.3f} m)',
+            x_m=r.column('x_m'),
+            y_m=r.column('y_m'),
+            t_s=r.column('t_s'),
+            angular_vel=r.column('omega_cmd'),
+        )
+        for r in results
+    ]
+    models = sorted({r.model for r in results})
+    plot_runs(course, runs, out_path, title=f'{course.name} — {", ".join(models)} model')

@@ -1,0 +1,194 @@
+"""In-process closed loop: a law, a vehicle model and a course, stepped at the control rate.
+
+Each control period the law is given the vehicle's pose (the odometry sample), its command is
+recorded and then held on the vehicle for one period (the vehicle applies its own command
+delay). The run ends when the segment tracker reports the course complete, or at ``max_time_s``.
+The recorded samples are scored by the one :func:`hrbr_fuzzy_nav.metrics.score`.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+import math
+import time
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from hrbr_fuzzy_nav.errors import ParamError
+from hrbr_fuzzy_nav.metrics import CommandLog, Score, Trajectory, score
+from hrbr_fuzzy_nav.types import Pose2D
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from pathlib import Path
+
+    from hrbr_fuzzy_nav.control.base import PathTracker
+    from hrbr_fuzzy_nav.geometry.course import Course
+    from hrbr_fuzzy_nav.types import FloatArray
+    from sim_jackal.base import VehicleModel
+
+__all__ = ['TRACE_COLUMNS', 'RunResult', 'default_max_time_s', 'run_course', 'write_trace_csv']
+
+TRACE_COLUMNS: tuple[str, ...] = (
+    't_s',
+    'x_m',
+    'y_m',
+    'yaw_rad',
+    'v_cmd',
+    'omega_cmd',
+    'dist_err_line',
+    'dist_err_target',
+    'theta_far',
+    'theta_near',
+    'theta_lookahead',
+    'segment',
+)
+"""Columns of a run trace: the pose the law was given and what it commanded, per step."""
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """One closed-loop run.
+
+    Attributes:
+        course: course name.
+        law: law name.
+        model: vehicle model name.
+        control_rate_hz: control (and odometry sampling) rate [Hz].
+        trace: shape (steps, len(TRACE_COLUMNS)), one row per control step.
+        score: the metrics of the run.
+        sim_time_s: simulated time covered [s].
+        wall_time_s: wall-clock time the run took [s].
+    """
+
+    course: str
+    law: str
+    model: str
+    control_rate_hz: float
+    trace: FloatArray
+    score: Score
+    sim_time_s: float
+    wall_time_s: float
+
+    def column(self, name: str) -> FloatArray:
+        """Return the trace column called ``name`` (one of :data:`TRACE_COLUMNS`)."""
+        return self.trace[:, TRACE_COLUMNS.index(name)]
+
+    def to_dict(self) -> dict[str, object]:
+        """Return the metrics and run settings as one JSON-ready mapping."""
+        return {
+            'course': self.course,
+            'law': self.law,
+            'model': self.model,
+            'control_rate_hz': self.control_rate_hz,
+            **self.score.to_dict(),
+            'sim_time_s': self.sim_time_s,
+            'wall_time_s': self.wall_time_s,
+        }
+
+
+def default_max_time_s(course: Course, speed_mps: float) -> float:
+    """Return a generous time limit: three times the nominal time of the course plus 10 s."""
+    return 3.0 * course.length_m / max(speed_mps, 0.1) + 10.0
+
+
+def run_course(
+    course: Course,
+    law: PathTracker,
+    vehicle: VehicleModel,
+    *,
+    speed_mps: float,
+    max_angular_velocity: float,
+    far_point_k: float,
+    control_rate_hz: float = 50.0,
+    max_time_s: float | None = None,
+    on_progress: Callable[[float], None] | None = None,
+) -> RunResult:
+    """Drive ``course`` with ``law`` on ``vehicle`` and score the run.
+
+    Args:
+        course: the course; the vehicle starts at ``course.start``.
+        law: the path-tracking law (reset here for the course).
+        vehicle: the vehicle model (reset here to the start pose).
+        speed_mps: the commanded speed, for the paper's CCT [m/s].
+        max_angular_velocity: the law's ω limit, for the saturation fraction [rad/s].
+        far_point_k: the segment tracker's far-point factor used for scoring [1].
+        control_rate_hz: control rate [Hz] (50 Hz: the Jackal's odometry rate).
+        max_time_s: stop after this much simulated time [s]; :func:`default_max_time_s` if None.
+        on_progress: called with the simulated time [s] after each step (progress bars).
+
+    Raises:
+        ParamError: a non-positive control rate or time limit.
+    """
+    if not math.isfinite(control_rate_hz) or control_rate_hz <= 0.0:
+        msg = f'control_rate_hz must be > 0, got {control_rate_hz!r}'
+        raise ParamError(msg)
+    limit_s = default_max_time_s(course, speed_mps) if max_time_s is None else max_time_s
+    if not math.isfinite(limit_s) or limit_s <= 0.0:
+        msg = f'max_time_s must be > 0, got {limit_s!r}'
+        raise ParamError(msg)
+    period_s = 1.0 / control_rate_hz
+    max_steps = math.ceil(limit_s * control_rate_hz)
+    start = course.start
+    state = vehicle.reset(x_m=start.x, y_m=start.y, yaw_rad=start.yaw)
+    law.reset(course.waypoints)
+    rows: list[tuple[float, ...]] = []
+    wall_start = time.perf_counter()
+    for step in range(max_steps + 1):
+        t_s = step * period_s
+        command = law.step(Pose2D(state.x_m, state.y_m, state.yaw_rad), t_s)
+        diag = law.diagnostics
+        errors = diag.errors
+        rows.append(
+            (
+                t_s,
+                state.x_m,
+                state.y_m,
+                state.yaw_rad,
+                command.linear_vel,
+                command.angular_vel,
+                errors.dist_err_line,
+                errors.dist_err_target,
+                errors.theta_far,
+                errors.theta_near,
+                errors.theta_lookahead,
+                float(diag.segment),
+            )
+        )
+        if diag.complete or step == max_steps:
+            break
+        state = vehicle.step(command.linear_vel, command.angular_vel, period_s)
+        if on_progress is not None:
+            on_progress(state.t_s)
+    wall_time_s = time.perf_counter() - wall_start
+    trace = np.asarray(rows, dtype=np.float64)
+    col = {name: trace[:, i] for i, name in enumerate(TRACE_COLUMNS)}
+    run_score = score(
+        Trajectory(t_s=col['t_s'], x_m=col['x_m'], y_m=col['y_m'], yaw_rad=col['yaw_rad']),
+        course.waypoints,
+        speed_mps=speed_mps,
+        commands=CommandLog(t_s=col['t_s'], linear_vel=col['v_cmd'], angular_vel=col['omega_cmd']),
+        max_angular_velocity=max_angular_velocity,
+        far_point_k=far_point_k,
+    )
+    return RunResult(
+        course=course.name,
+        law=law.name,
+        model=vehicle.name,
+        control_rate_hz=control_rate_hz,
+        trace=trace,
+        score=run_score,
+        sim_time_s=float(trace[-1, 0]),
+        wall_time_s=wall_time_s,
+    )
+
+
+def write_trace_csv(result: RunResult, path: Path) -> None:
+    """Write the run's trace to ``path`` as CSV with the :data:`TRACE_COLUMNS` header."""
+    with path.open('w', newline='', encoding='utf-8') as handle:
+        writer = csv.writer(handle)
+        writer.writerow(TRACE_COLUMNS)
+        for row in result.trace:
+            writer.writerow([*(f'{value:.9g}' for value in row[:-1]), int(row[-1])])

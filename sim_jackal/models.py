@@ -1,0 +1,84 @@
+"""Build a vehicle model by name: ``kinematic`` (fast) or ``dynamic`` (Pinocchio, PAPER.md §5)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import yaml
+
+from sim_jackal.errors import SimConfigError
+
+if TYPE_CHECKING:
+    from sim_jackal.base import VehicleModel
+
+__all__ = ['MODEL_NAMES', 'default_config_path', 'make_vehicle']
+
+MODEL_NAMES: tuple[str, ...] = ('dynamic', 'kinematic')
+_CONFIG_FILES = {'dynamic': 'jackal.yaml', 'kinematic': 'kinematic.yaml'}
+
+
+def default_config_path(model: str) -> Path:
+    """Return the shipped config file of ``model`` (``config/jackal.yaml``/``kinematic.yaml``)."""
+    from hrbr_fuzzy_nav.resources import config_dir  # noqa: PLC0415 - shared data lookup
+
+    return config_dir() / _CONFIG_FILES[model]
+
+
+def _load_kinematic(path: Path) -> object:
+    try:
+        data = yaml.safe_load(path.read_text(encoding='utf-8'))
+    except (OSError, UnicodeDecodeError) as err:
+        msg = f'{path}: cannot read: {err}'
+        raise SimConfigError(msg) from None
+    except yaml.YAMLError as err:
+        msg = f'{path}: not valid YAML: {err}'
+        raise SimConfigError(msg) from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        msg = f'{path}: must be a mapping of parameter names to numbers'
+        raise SimConfigError(msg)
+    return data.get('kinematic', data)
+
+
+def make_vehicle(
+    name: str,
+    *,
+    delay_s: float | None = None,
+    dt_s: float | None = None,
+    config_path: Path | str | None = None,
+) -> VehicleModel:
+    """Build the vehicle model ``name`` from its config file.
+
+    Args:
+        name: ``dynamic`` or ``kinematic``.
+        delay_s: command delay [s]; the config's (0.075 s) if None.
+        dt_s: internal integration step [s]; the config's if None.
+        config_path: the config file; the shipped one if None.
+
+    Raises:
+        SimConfigError: an unknown model or an invalid config (naming the file and field).
+    """
+    if name not in MODEL_NAMES:
+        msg = f'model must be one of {", ".join(MODEL_NAMES)}, got {name!r}'
+        raise SimConfigError(msg)
+    path = Path(config_path) if config_path is not None else default_config_path(name)
+    if name == 'kinematic':
+        from sim_jackal.kinematic import KinematicJackal, KinematicParams  # noqa: PLC0415
+
+        data = _load_kinematic(path)
+        if not isinstance(data, dict):
+            msg = f'{path}: kinematic: must be a mapping'
+            raise SimConfigError(msg)
+        params = KinematicParams.from_mapping(data, source=path)
+        if delay_s is not None:
+            params = replace(params, delay_s=delay_s)
+        if dt_s is not None:
+            params = replace(params, dt_s=dt_s)
+        return KinematicJackal(params=params)
+    from sim_jackal.dynamic import DynamicJackal  # noqa: PLC0415
+    from sim_jackal.params import load_jackal_params  # noqa: PLC0415
+
+    return DynamicJackal(load_jackal_params(path), delay_s=delay_s, dt_s=dt_s)

@@ -1,0 +1,108 @@
+"""Both laws behind the one PathTracker interface, on hand-checkable situations."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hrbr_fuzzy_nav.control.fuzzy import CompiledFis, load_shipped_controller
+from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw, make_law
+from hrbr_fuzzy_nav.errors import ControlError, ParamError
+from hrbr_fuzzy_nav.params import LAW_NAMES, LawParams
+from hrbr_fuzzy_nav.types import Pose2D
+
+LINE = np.array([[0.0, 0.0], [5.0, 0.0]])
+
+
+@pytest.mark.parametrize('name', LAW_NAMES)
+def test_make_law_builds_each_named_law(name: str) -> None:
+    law = make_law(name)
+    assert law.name == name
+
+
+def test_make_law_refuses_an_unknown_name() -> None:
+    with pytest.raises(ParamError, match="law must be one of hrbr_fuzzy, pure_pursuit, got 'pid'"):
+        make_law('pid')
+
+
+@pytest.mark.parametrize('name', LAW_NAMES)
+def test_on_the_line_facing_along_it_the_command_is_straight(name: str) -> None:
+    law = make_law(name)
+    law.reset(LINE)
+    command = law.step(Pose2D(1.0, 0.0, 0.0), 0.0)
+    assert command.linear_vel == 2.0
+    assert command.angular_vel == pytest.approx(0.0, abs=1e-9)
+    assert law.diagnostics.errors.dist_err_line == 0.0
+    assert not law.diagnostics.complete
+
+
+@pytest.mark.parametrize('name', LAW_NAMES)
+def test_left_of_the_line_both_laws_turn_right(name: str) -> None:
+    # Robot 0.5 m left of the line (dist_err_line = -0.5 by the paper's sign): turn clockwise.
+    law = make_law(name)
+    law.reset(LINE)
+    command = law.step(Pose2D(1.0, 0.5, 0.0), 0.0)
+    assert law.diagnostics.errors.dist_err_line == pytest.approx(-0.5)
+    assert command.angular_vel < 0.0
+
+
+def test_fuzzy_law_output_is_the_saturated_fis_output() -> None:
+    law = HrbrFuzzyLaw(LawParams(max_angular_velocity=1.0))
+    law.reset(LINE)
+    command = law.step(Pose2D(1.0, 1.5, 0.0), 0.0)
+    fis = CompiledFis(load_shipped_controller())
+    raw = fis.evaluate(law.diagnostics.errors.as_fis_inputs())
+    assert law.diagnostics.unsaturated_angular_vel == raw
+    assert raw < -1.0
+    assert command.angular_vel == -1.0
+    assert law.diagnostics.saturated
+    assert law.diagnostics.fired_rules
+
+
+def test_pure_pursuit_law_reports_the_lookahead_point_as_aim_point() -> None:
+    law = PurePursuitLaw(LawParams(lookahead_distance=0.5))
+    law.reset(LINE)
+    law.step(Pose2D(1.0, 0.0, 0.0), 0.0)
+    assert law.diagnostics.aim_point == pytest.approx((1.5, 0.0))
+    assert law.diagnostics.fired_rules == ()
+
+
+@pytest.mark.parametrize('name', LAW_NAMES)
+def test_past_the_end_the_course_is_complete_and_the_command_is_zero(name: str) -> None:
+    law = make_law(name)
+    law.reset(LINE)
+    command = law.step(Pose2D(5.2, 0.0, 0.0), 0.0)
+    assert law.diagnostics.complete
+    assert (command.linear_vel, command.angular_vel) == (0.0, 0.0)
+
+
+@pytest.mark.parametrize('name', LAW_NAMES)
+@pytest.mark.parametrize('bad', [math.nan, math.inf])
+def test_non_finite_pose_raises_control_error(name: str, bad: float) -> None:
+    law = make_law(name)
+    law.reset(LINE)
+    with pytest.raises(ControlError, match='finite'):
+        law.step(Pose2D(1.0, bad, 0.0), 0.0)
+
+
+@pytest.mark.parametrize('name', LAW_NAMES)
+def test_step_before_reset_and_diagnostics_before_step_raise(name: str) -> None:
+    law = make_law(name)
+    with pytest.raises(ControlError, match='reset'):
+        law.step(Pose2D(0.0, 0.0, 0.0), 0.0)
+    law.reset(LINE)
+    with pytest.raises(ControlError, match='no step'):
+        _ = law.diagnostics
+
+
+def test_textbook_pure_pursuit_scales_the_turn_rate_with_speed() -> None:
+    matlab = PurePursuitLaw(LawParams(linear_velocity=1.5))
+    textbook = PurePursuitLaw(LawParams(linear_velocity=1.5, use_textbook_pure_pursuit=True))
+    for law in (matlab, textbook):
+        law.reset(LINE)
+    pose = Pose2D(1.0, 0.2, 0.0)
+    w_matlab = matlab.step(pose, 0.0).angular_vel
+    w_textbook = textbook.step(pose, 0.0).angular_vel
+    assert w_textbook == pytest.approx(1.5 * w_matlab)
