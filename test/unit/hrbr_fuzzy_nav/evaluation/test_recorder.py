@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from bag_builders import ODOMETRY, TWIST, TYPESTORE, odometry_cdr, twist_cdr, yaw_quaternion
 from mcap.reader import make_reader
 import pytest
 from rosbags.rosbag2 import Reader
@@ -12,6 +11,8 @@ import yaml
 
 from hrbr_fuzzy_nav.errors import BagError, BagInputError, InputError
 from hrbr_fuzzy_nav.evaluation.recorder import BAG_VERSION, CHUNK_SIZE_BYTES, BagRecorder
+
+from .bag_builders import ODOMETRY, TWIST, TYPESTORE, odometry_cdr, twist_cdr, yaw_quaternion
 
 if TYPE_CHECKING:
     from pathlib import Path
