@@ -1,0 +1,71 @@
+"""Controller node settings: one schema, validated in the pure layer."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from hrbr_fuzzy_nav.control.settings import (
+    CONTROLLER_SETTINGS_SCHEMA,
+    ControllerSettings,
+    build_controller,
+)
+from hrbr_fuzzy_nav.control.supervisor import Status
+from hrbr_fuzzy_nav.errors import CourseError, FisError, ParamError
+
+
+def test_schema_defaults_equal_the_snapshot_defaults() -> None:
+    defaults = ControllerSettings().as_mapping()
+    assert {spec.name: spec.default for spec in CONTROLLER_SETTINGS_SCHEMA} == defaults
+
+
+def test_paper_operating_point_is_the_default() -> None:
+    s = ControllerSettings()
+    assert (s.linear_velocity, s.max_angular_velocity) == (2.0, 4.0)
+    assert (s.lookahead_distance, s.far_point_k, s.odom_timeout) == (0.5, 0.95, 0.5)
+
+
+@pytest.mark.parametrize(
+    ('values', 'needle'),
+    [
+        ({'law': 'pid'}, 'law must be one of hrbr_fuzzy, pure_pursuit'),
+        ({'linear_velocity': 3.0}, 'linear_velocity must be in [0.0, 2.0]'),
+        ({'odom_timeout': 0.0}, 'odom_timeout must be in'),
+        ({'control_rate': -1.0}, 'control_rate must be in'),
+        ({'far_point_k': float('nan')}, 'far_point_k'),
+        ({'linear_velocity': 'fast'}, 'linear_velocity must be a float'),
+        ({'use_textbook_pure_pursuit': 1.0}, 'must be a bool'),
+        ({'no_such': 1.0}, "unknown controller parameter 'no_such'"),
+    ],
+)
+def test_bad_values_are_refused_with_the_parameter_named(
+    values: dict[str, object], needle: str
+) -> None:
+    with pytest.raises(ParamError) as info:
+        ControllerSettings().with_values(values)
+    assert needle in str(info.value)
+
+
+def test_integers_are_accepted_for_float_parameters() -> None:
+    assert ControllerSettings().with_values({'linear_velocity': 1}).linear_velocity == 1
+
+
+@pytest.mark.parametrize('law', ['hrbr_fuzzy', 'pure_pursuit'])
+def test_build_controller_loads_course_and_law(law: str) -> None:
+    course, supervisor = build_controller(ControllerSettings(law=law, course='course3_b'))
+    assert course.name == 'course3_b'
+    assert supervisor.law.name == law
+    assert supervisor.decide(now_s=0.0).status is Status.WAITING
+
+
+def test_build_controller_names_the_course_parameter() -> None:
+    with pytest.raises(CourseError, match=r'^course: .*no_such_course'):
+        build_controller(ControllerSettings(course='no_such_course'))
+
+
+def test_build_controller_names_the_fis_parameter(tmp_path: Path) -> None:
+    bad = tmp_path / 'bad.fis'
+    bad.write_text('[System]\nName=broken\n', encoding='utf-8')
+    with pytest.raises(FisError, match=r'^fis_file: '):
+        build_controller(ControllerSettings(fis_file=str(bad)))
