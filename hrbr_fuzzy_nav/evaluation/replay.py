@@ -48,12 +48,14 @@ if TYPE_CHECKING:
 
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.metrics import Score
+    from hrbr_fuzzy_nav.plotting import PlotRun
     from hrbr_fuzzy_nav.types import FloatArray
 
 __all__ = [
     'COMMAND_TYPES',
     'ODOMETRY_TYPE',
     'BagData',
+    'plot_run',
     'quaternion_to_yaw',
     'read_bag',
     'score_bag',
@@ -311,6 +313,31 @@ def score_bag(
         far_point_k=far_point_k,
     )
     return result, bag
+
+
+def plot_run(bag: BagData, *, label: str) -> PlotRun:
+    """The bag's path and commanded ω as a :class:`~hrbr_fuzzy_nav.plotting.PlotRun`.
+
+    Without a command log the ω panel stays empty.
+
+    Args:
+        bag: what :func:`read_bag` returned.
+        label: the legend text.
+
+    Returns:
+        The run to hand to :func:`~hrbr_fuzzy_nav.plotting.plot_runs`.
+    """
+    from hrbr_fuzzy_nav.plotting import PlotRun  # noqa: PLC0415 (plotting is optional here)
+
+    empty = np.zeros(0, dtype=np.float64)
+    commands = bag.commands
+    return PlotRun(
+        label=label,
+        x_m=bag.trajectory.x_m,
+        y_m=bag.trajectory.y_m,
+        t_s=empty if commands is None else commands.t_s,
+        angular_vel=empty if commands is None else commands.angular_vel,
+    )
 
 
 # --------------------------------------------------------------------------- locating storage

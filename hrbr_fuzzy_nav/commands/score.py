@@ -1,0 +1,151 @@
+"""``hrbr-nav score BAG --course NAME``: score a recorded run (issue 4 §4).
+
+Reads any rosbag2 directory or bare ``.mcap``/``.db3`` file holding nav_msgs/Odometry (a bag
+from the evaluator node, or one recorded on a real Jackal with ``ros2 bag record``) and prints
+the metrics of :func:`hrbr_fuzzy_nav.metrics.score`. Warnings (a recording cut off by a crash,
+dropped messages) go to stderr as ``warning: ...`` lines. Bad input (missing file, not a bag,
+no Odometry topic, unknown course, a bad option value) exits 2 with one ``error:`` line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+import sys
+from typing import TYPE_CHECKING
+
+from hrbr_fuzzy_nav.errors import InputError
+
+if TYPE_CHECKING:
+    from hrbr_fuzzy_nav.evaluation.replay import BagData
+    from hrbr_fuzzy_nav.geometry.course import Course
+    from hrbr_fuzzy_nav.metrics import Score
+
+__all__ = ['format_bag_score', 'register', 'score_command']
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``score`` to the ``hrbr-nav`` parser."""
+    parser = subparsers.add_parser(
+        'score',
+        help='score a recorded bag against a course',
+        description=(
+            'Score the odometry of a rosbag2 directory or a bare .mcap/.db3 file against a '
+            'course, with the same metrics as hrbr-nav run.'
+        ),
+    )
+    parser.add_argument('bag', type=Path, metavar='BAG', help='rosbag2 directory, .mcap or .db3')
+    parser.add_argument('--course', required=True, help='shipped course name or course YAML path')
+    parser.add_argument(
+        '--odom-topic',
+        default=None,
+        help='nav_msgs/Odometry topic (default: the only one in the bag)',
+    )
+    parser.add_argument(
+        '--cmd-topic',
+        default=None,
+        help='Twist/TwistStamped command topic (default: the only one in the bag)',
+    )
+    parser.add_argument(
+        '--speed',
+        type=float,
+        default=None,
+        help="commanded speed for CCT [m/s] (default: the course's speed)",
+    )
+    parser.add_argument(
+        '--max-angular-velocity',
+        type=float,
+        default=4.0,
+        help='ω limit for the saturation metric [rad/s] (default 4.0)',
+    )
+    parser.add_argument(
+        '--far-point-k', type=float, default=0.95, help='far point factor k (default 0.95)'
+    )
+    parser.add_argument('--json', action='store_true', help='print one JSON object')
+    parser.add_argument('--plot', type=Path, default=None, help='write a PNG of the run')
+    parser.set_defaults(handler=score_command)
+
+
+def _number(value: float | None, fmt: str, unit: str) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return 'n/a'
+    return f'{value:{fmt}} {unit}'.rstrip()
+
+
+def format_bag_score(score: Score, bag: BagData, course: Course, speed_mps: float) -> str:
+    """Format the score of a bag as aligned text lines."""
+    odom = f'{bag.odom_topic} ({bag.trajectory.t_s.size} samples, {bag.time_source} stamps)'
+    cmd = 'none' if bag.commands is None else f'{bag.cmd_topic} ({bag.commands.t_s.size} commands)'
+    lines = [
+        f'bag {bag.path}{"" if bag.complete else "  (incomplete recording)"}',
+        f'  odometry             {odom}',
+        f'  commands             {cmd}',
+        f'course {course.name}  speed {speed_mps:g} m/s',
+        f'  completed            {score.completed}',
+        f'  RMSE (paper)         {_number(score.rmse_m, ".4f", "m")}',
+        f'  max error (paper)    {_number(score.max_error_m, ".4f", "m")}',
+        f'  CCT (paper)          {_number(score.cct_s, ".4f", "s")}',
+        f'  completion time      {_number(score.completion_time_s, ".3f", "s")}',
+        f'  RMSE time-weighted   {_number(score.rmse_time_weighted_m, ".4f", "m")}',
+        f'  RMS nearest-point    {_number(score.rms_nearest_m, ".4f", "m")}',
+        f'  max nearest-point    {_number(score.max_nearest_m, ".4f", "m")}',
+        f'  path length          {_number(score.path_length_m, ".3f", "m")}',
+        f'  saturation fraction  {_number(score.saturation_fraction, ".3f", "")}',
+        f'  mean |dω/dt|         {_number(score.mean_abs_angular_accel_radps2, ".3f", "rad/s²")}',
+        f'  samples scored       {score.n_scored} of {score.n_samples}',
+    ]
+    return '\n'.join(lines)
+
+
+def score_command(args: argparse.Namespace) -> int:
+    """Run ``hrbr-nav score``."""
+    from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+
+    for option, value in (
+        ('--speed', args.speed),
+        ('--max-angular-velocity', args.max_angular_velocity),
+    ):
+        if value is not None and not (math.isfinite(value) and value > 0.0):
+            msg = f'{option}: must be a finite number > 0, got {value!r}'
+            raise InputError(msg)
+    course = load_course(args.course)
+    speed_mps = course.speed_mps if args.speed is None else float(args.speed)
+    score, bag = score_bag(
+        args.bag,
+        course=course,
+        speed_mps=speed_mps,
+        odom_topic=args.odom_topic,
+        cmd_topic=args.cmd_topic,
+        max_angular_velocity=args.max_angular_velocity,
+        far_point_k=args.far_point_k,
+    )
+    for warning in bag.warnings:
+        print(f'warning: {warning}', file=sys.stderr)
+    if args.plot is not None:
+        from hrbr_fuzzy_nav.evaluation.replay import plot_run  # noqa: PLC0415
+        from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
+
+        plot_runs(
+            course,
+            [plot_run(bag, label=bag.path.name)],
+            args.plot,
+            title=f'{course.name}: {bag.path.name}',
+        )
+    if args.json:
+        result: dict[str, object] = {
+            **score.to_dict(),
+            **bag.summary(),
+            'course': course.name,
+            'speed_mps': speed_mps,
+        }
+        if args.plot is not None:
+            result['plot'] = str(args.plot)
+        print(json.dumps(result, sort_keys=True))
+    else:
+        print(format_bag_score(score, bag, course, speed_mps))
+        if args.plot is not None:
+            print(f'plot: {args.plot}', file=sys.stderr)
+    return 0
