@@ -64,7 +64,10 @@ Strategy = Literal['moments', 'sparse-grid']
 _AND = 1
 _MAX_MOMENT_OVERLAP = 2
 
-_TermEntry = tuple[int, bool, float, float, float, float, 'MembershipFunction', int]
+_TrapEntry = tuple[float, float, float, float, int, int]
+"""A trapmf term of one input: corners a, b, c, d, term index, mask of the rules using it."""
+_TermEntry = tuple[int, 'MembershipFunction', int]
+"""Any other term of one input: term index, the term, mask of the rules using it."""
 
 
 def _checked_inputs(system: FuzzySystem, x: Sequence[float] | FloatArray) -> list[float]:
@@ -245,10 +248,13 @@ class CompiledFis:
                     used[i].add(abs(index) - 1)
             fast_rule.append(rule.connection == _AND and all(v >= 0 for v in rule.antecedent))
         generic_mask = sum(1 << r for r in range(n_rules) if not fast_rule[r])
-        # Per input: (term index, is trapmf, a, b, c, d, term, rule mask of the term)
+        # Per input: trapezoids sorted by their left foot a (so the scan can stop at the first
+        # a > x), then every other used term.
+        self._input_traps: list[list[_TrapEntry]] = []
         self._input_terms: list[list[_TermEntry]] = []
         self._free_masks: list[int] = []
         for i, variable in enumerate(system.inputs):
+            traps: list[_TrapEntry] = []
             entries: list[_TermEntry] = []
             free = generic_mask
             for r, rule in enumerate(system.rules):
@@ -261,8 +267,13 @@ class CompiledFis:
                     for r, rule in enumerate(system.rules)
                     if fast_rule[r] and rule.antecedent[i] == k + 1
                 )
-                a, b, c, d = (*term.params, 0.0, 0.0, 0.0, 0.0)[:4]
-                entries.append((k, term.kind == 'trapmf', a, b, c, d, term, mask))
+                if term.kind == 'trapmf':
+                    a, b, c, d = term.params
+                    traps.append((a, b, c, d, k, mask))
+                else:
+                    entries.append((k, term, mask))
+            traps.sort()
+            self._input_traps.append(traps)
             self._input_terms.append(entries)
             self._free_masks.append(free)
         self._term_counts = [len(v.terms) for v in system.inputs]
@@ -372,20 +383,29 @@ class CompiledFis:
         """Return ``(rule, strength)`` for every rule with a non-zero strength, in order."""
         memberships: list[list[float]] = []
         candidates = self._all_rules_mask
-        for xi, entries, free, count in zip(
-            values, self._input_terms, self._free_masks, self._term_counts, strict=True
+        for xi, traps, entries, free, count in zip(
+            values,
+            self._input_traps,
+            self._input_terms,
+            self._free_masks,
+            self._term_counts,
+            strict=True,
         ):
             mu = [0.0] * count
             mask = free
-            for k, is_trap, a, b, c, d, term, term_mask in entries:
-                if is_trap:
-                    if xi < a or xi > d:
-                        continue
-                    rise = (xi - a) / (b - a) if xi < b else 1.0
-                    fall = (d - xi) / (d - c) if xi > c else 1.0
-                    degree = rise if rise < fall else fall
-                else:
-                    degree = term(xi)
+            for a, b, c, d, k, term_mask in traps:  # MATLAB trapmf, inlined (membership.py)
+                if xi < a:
+                    break
+                if xi > d:
+                    continue
+                rise = (xi - a) / (b - a) if xi < b else 1.0
+                fall = (d - xi) / (d - c) if xi > c else 1.0
+                degree = rise if rise < fall else fall
+                if degree > 0.0:
+                    mu[k] = degree
+                    mask |= term_mask
+            for k, term, term_mask in entries:
+                degree = term(xi)
                 if degree > 0.0:
                     mu[k] = degree
                     mask |= term_mask
@@ -462,19 +482,29 @@ class CompiledFis:
         total = 0.0
         moment = 0.0
         coefficients: dict[int, list[float]] = {}
+        m_sum, m_x = self._m_sum, self._m_x
         for k, strengths in groups.items():
+            if len(strengths) == 1:  # the common case: P_k(t) = 1 - s t
+                s = strengths[0]
+                coefficients[k] = [1.0, -s]
+                total += s * m_sum[k][1]
+                moment += s * m_x[k][1]
+                continue
             poly = [1.0]
             for s in strengths:  # multiply by (1 - s t)
                 poly.append(0.0)
                 for a in range(len(poly) - 1, 0, -1):
                     poly[a] -= s * poly[a - 1]
             coefficients[k] = poly
-            sums, xs = self._m_sum[k], self._m_x[k]
+            sums, xs = m_sum[k], m_x[k]
             for a in range(1, len(poly)):
                 total -= poly[a] * sums[a]
                 moment -= poly[a] * xs[a]
+        if len(coefficients) < 2:
+            return total, moment
+        overlaps = self._overlaps
         for k, poly in coefficients.items():
-            for m in self._overlaps[k]:
+            for m in overlaps[k]:
                 other = coefficients.get(m)
                 if other is None:
                     continue
@@ -560,10 +590,12 @@ class CompiledFis:
         system = self._system
         rows = inputs.shape[0]
         memberships: dict[tuple[int, int], FloatArray] = {}
-        for i, entries in enumerate(self._input_terms):
+        for i, variable in enumerate(system.inputs):
             column = np.ascontiguousarray(inputs[:, i])
-            for k, _, _, _, _, _, term, _ in entries:
-                memberships[i, k] = term(column)
+            used = [entry[4] for entry in self._input_traps[i]]
+            used += [entry[0] for entry in self._input_terms[i]]
+            for k in used:
+                memberships[i, k] = variable.terms[k](column)
         strengths = np.zeros((self._n_rules, rows))
         for r, antecedent in enumerate(self._antecedents):
             degrees = [
