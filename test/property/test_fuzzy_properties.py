@@ -24,6 +24,7 @@ from hrbr_fuzzy_nav.control.fuzzy.fis import (
 from hrbr_fuzzy_nav.control.fuzzy.hierarchy import load_shipped_controller
 from hrbr_fuzzy_nav.control.fuzzy.inference import CompiledFis, evaluate_reference
 from hrbr_fuzzy_nav.control.fuzzy.membership import MF_KINDS, MembershipFunction
+from hrbr_fuzzy_nav.errors import FisError
 
 SHIPPED = load_shipped_controller()
 COMPILED = CompiledFis(SHIPPED)
@@ -201,9 +202,37 @@ def fuzzy_systems(draw: st.DrawFn) -> FuzzySystem:
     )
 
 
+@settings(max_examples=100)
 @given(fuzzy_systems())
 def test_write_read_round_trips_exactly(system: FuzzySystem) -> None:
     text = format_fis(system)
     again = parse_fis(text, source='roundtrip.fis')
     assert again == system
     assert format_fis(again) == text
+
+
+SHIPPED_LINES = format_fis(SHIPPED).split('\n')
+
+
+@given(
+    st.lists(st.integers(min_value=0, max_value=len(SHIPPED_LINES) - 1), max_size=3),
+    st.lists(st.text(max_size=20), min_size=3, max_size=3),
+    st.binary(max_size=40),
+)
+def test_corrupted_files_raise_fis_error_or_parse(
+    lines: list[int], replacements: list[str], noise: bytes
+) -> None:
+    """Any damage to a valid file gives a FisError (or a valid system), never another error."""
+    damaged = list(SHIPPED_LINES)
+    for line, replacement in zip(lines, replacements, strict=False):
+        damaged[line] = replacement
+    texts = ['\n'.join(damaged), noise.decode('latin-1'), '\n'.join(damaged) + replacements[0]]
+    for text in texts:
+        message = ''
+        try:
+            system = parse_fis(text, source='damaged.fis')
+        except FisError as err:
+            message = str(err)
+        else:
+            assert isinstance(system, FuzzySystem)
+        assert not message or message.startswith('damaged.fis')
