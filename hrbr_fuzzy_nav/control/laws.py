@@ -93,14 +93,17 @@ class HrbrFuzzyLaw(_TrackedLaw):
     def step(self, pose: Pose2D, t_s: float) -> Command:  # noqa: ARG002 - time-invariant law
         """Return (v, ω) for ``pose``: ω = sat(FIS(errors)), v = linear_velocity."""
         state = self._track(pose)
-        inputs = state.errors.as_fis_inputs()
-        raw = 0.0 if state.complete else self._fis.evaluate(inputs)
+        raw, fired = (
+            (0.0, ())
+            if state.complete
+            else self._fis.evaluate_with_fired(state.errors.as_fis_inputs())
+        )
         angular_vel = _saturate(raw, self.params.max_angular_velocity)
         self._diagnostics = Diagnostics(
             errors=state.errors,
             segment=state.segment,
             aim_point=(float(state.far_point[0]), float(state.far_point[1])),
-            fired_rules=() if state.complete else self._fis.fired_rules(inputs),
+            fired_rules=fired,
             complete=state.complete,
             saturated=angular_vel != raw,
             unsaturated_angular_vel=raw,

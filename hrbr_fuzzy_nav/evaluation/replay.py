@@ -16,8 +16,8 @@ Arrays handed to the one :func:`hrbr_fuzzy_nav.metrics.score` (via :func:`score_
 * odometry (``nav_msgs/msg/Odometry``) → :class:`~hrbr_fuzzy_nav.metrics.Trajectory`:
   ``t_s = stamp_ns / 1e9`` from the header stamp (the log time when every header stamp is zero),
   ``x_m``, ``y_m`` the position in the odometry frame, ``yaw_rad`` from the orientation
-  quaternion (:func:`quaternion_to_yaw`). Messages with a non-finite position or a quaternion
-  that cannot be normalised are dropped, with a warning.
+  quaternion (:func:`~hrbr_fuzzy_nav.geometry.angles.quaternion_to_yaw`). Messages with a
+  non-finite position or a quaternion that cannot be normalised are dropped, with a warning.
 * commands (``geometry_msgs/msg/Twist`` → log time; ``geometry_msgs/msg/TwistStamped`` → header
   stamp, or log time when every stamp is zero) → :class:`~hrbr_fuzzy_nav.metrics.CommandLog`
   of ``linear.x`` [m/s] and ``angular.z`` [rad/s].
@@ -41,6 +41,7 @@ from rosbags.serde import SerdeError
 from rosbags.typesys import Stores, get_typestore
 
 from hrbr_fuzzy_nav.errors import BagError, BagInputError
+from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
 from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
 
 if TYPE_CHECKING:
@@ -56,7 +57,6 @@ __all__ = [
     'ODOMETRY_TYPE',
     'BagData',
     'plot_run',
-    'quaternion_to_yaw',
     'read_bag',
     'score_bag',
 ]
@@ -188,28 +188,6 @@ class _RawBag:
     warnings: list[str] = field(default_factory=list)
 
 
-def quaternion_to_yaw(
-    qx: FloatArray | float, qy: FloatArray | float, qz: FloatArray | float, qw: FloatArray | float
-) -> FloatArray:
-    """Yaw (rotation about z, REP-103) of a quaternion, which need not be normalised.
-
-    ``yaw = atan2(2 (w z + x y), w² + x² − y² − z²)``, the z-y-x Euler yaw; the scale of the
-    quaternion cancels, so no normalisation is needed (a zero quaternion gives 0).
-
-    Args:
-        qx: quaternion x component(s).
-        qy: quaternion y component(s).
-        qz: quaternion z component(s).
-        qw: quaternion w component(s).
-
-    Returns:
-        Yaw [rad] in [−π, π], as a float64 array of the broadcast shape (0-d for scalars).
-    """
-    x, y, z, w = (np.asarray(q, dtype=np.float64) for q in (qx, qy, qz, qw))
-    yaw: FloatArray = np.arctan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)
-    return yaw
-
-
 def read_bag(
     path: Path | str, *, odom_topic: str | None = None, cmd_topic: str | None = None
 ) -> BagData:
@@ -236,7 +214,9 @@ def read_bag(
     try:
         odom = _choose_odom_topic(bag_path, raw.topics, odom_topic)
         cmd, cmd_warnings = _choose_cmd_topic(bag_path, raw.topics, cmd_topic)
-        trajectory, time_source, odom_warnings = _decode_odometry(bag_path, odom, raw.messages)
+        trajectory, time_source, odom_warnings, odom_log_s = _decode_odometry(
+            bag_path, odom, raw.messages
+        )
     except BagInputError as err:
         if raw.complete:
             raise
@@ -249,8 +229,12 @@ def read_bag(
     warnings.extend(odom_warnings)
     commands: CommandLog | None = None
     if cmd is not None:
-        commands, command_warnings = _decode_commands(bag_path, cmd, raw.topics[cmd], raw.messages)
+        commands, command_warnings, cmd_from_log = _decode_commands(
+            bag_path, cmd, raw.topics[cmd], raw.messages
+        )
         warnings.extend(command_warnings)
+        if commands is not None and cmd_from_log and time_source == 'header':
+            commands = _to_odometry_clock(commands, odom_log_s, trajectory.t_s)
     return BagData(
         path=bag_path,
         trajectory=trajectory,
@@ -702,8 +686,8 @@ def _seconds(stamps_ns: Sequence[int]) -> FloatArray:
 
 def _decode_odometry(
     path: Path, topic: str, messages: Sequence[tuple[str, int, bytes]]
-) -> tuple[Trajectory, Literal['header', 'log'], list[str]]:
-    """Odometry messages → Trajectory, dropping unusable poses."""
+) -> tuple[Trajectory, Literal['header', 'log'], list[str], FloatArray]:
+    """Odometry messages → Trajectory (and each kept sample's log time [s])."""
     header_ns: list[int] = []
     log_ns: list[int] = []
     values: list[tuple[float, float, float, float, float, float]] = []
@@ -755,7 +739,7 @@ def _decode_odometry(
         y_m=np.ascontiguousarray(table[:, 1]),
         yaw_rad=quaternion_to_yaw(table[:, 2], table[:, 3], table[:, 4], table[:, 5]),
     )
-    return trajectory, time_source, warnings
+    return trajectory, time_source, warnings, _seconds([log_ns[k] for k in keep])
 
 
 def _in_time_order(stamps_ns: Sequence[int]) -> tuple[list[int], int]:
@@ -771,8 +755,8 @@ def _in_time_order(stamps_ns: Sequence[int]) -> tuple[list[int], int]:
 
 def _decode_commands(
     path: Path, topic: str, msgtype: str, messages: Sequence[tuple[str, int, bytes]]
-) -> tuple[CommandLog | None, list[str]]:
-    """Twist / TwistStamped messages → CommandLog, dropping non-finite commands."""
+) -> tuple[CommandLog | None, list[str], bool]:
+    """Twist / TwistStamped messages → CommandLog (and whether its times are log times)."""
     stamps_ns: list[int] = []
     log_ns: list[int] = []
     linear: list[float] = []
@@ -811,10 +795,32 @@ def _decode_commands(
         )
     if not keep:
         warnings.append(f'{path}: {topic}: no command message; no command metrics')
-        return None, warnings
+        return None, warnings, False
     commands = CommandLog(
         t_s=_seconds([times_ns[k] for k in keep]),
         linear_vel=np.asarray([linear[k] for k in keep], dtype=np.float64),
         angular_vel=np.asarray([angular[k] for k in keep], dtype=np.float64),
     )
-    return commands, warnings
+    return commands, warnings, not any(stamps_ns)
+
+
+def _to_odometry_clock(
+    commands: CommandLog, odom_log_s: FloatArray, odom_header_s: FloatArray
+) -> CommandLog:
+    """Put log-timed commands (plain Twist) on the odometry header clock.
+
+    In simulation the odometry is stamped in simulated time while the recorder logs wall time;
+    on a robot the two clocks may also differ. Each command is placed after the last odometry
+    sample logged before it by the log time elapsed since that sample, at most up to the next
+    sample's stamp: a controller answering each pose lands just after that pose, a free-running
+    one keeps its spacing. Commands before the first sample keep the first sample's offset.
+    """
+    idx = np.searchsorted(odom_log_s, commands.t_s, side='right') - 1
+    prev = np.maximum(idx, 0)
+    nxt = np.minimum(prev + 1, len(odom_header_s) - 1)
+    elapsed_s = commands.t_s - odom_log_s[prev]
+    gap_s = np.where(nxt > prev, odom_header_s[nxt] - odom_header_s[prev], np.inf)
+    placed = odom_header_s[prev] + np.minimum(elapsed_s, gap_s)
+    before = commands.t_s + (odom_header_s[0] - odom_log_s[0])
+    t_s = np.maximum.accumulate(np.where(idx < 0, before, placed))
+    return CommandLog(t_s=t_s, linear_vel=commands.linear_vel, angular_vel=commands.angular_vel)

@@ -1,4 +1,4 @@
-"""Angle wrapping to (−π, π], the range of every angle error of PAPER.md §2."""
+"""Angles: wrapping to (−π, π] (the range of every angle error of PAPER.md §2) and yaw."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 
 from hrbr_fuzzy_nav.types import FloatArray
 
-__all__ = ['wrap_to_pi']
+__all__ = ['quaternion_to_yaw', 'wrap_to_pi']
 
 _TWO_PI = 2.0 * math.pi
 
@@ -55,3 +55,25 @@ def wrap_to_pi(angle: float | FloatArray) -> float | FloatArray:
     if wrapped_value <= -math.pi:
         wrapped_value = math.pi
     return wrapped_value
+
+
+def quaternion_to_yaw(
+    qx: FloatArray | float, qy: FloatArray | float, qz: FloatArray | float, qw: FloatArray | float
+) -> FloatArray:
+    """Yaw (rotation about z, REP-103) of a quaternion, which need not be normalised.
+
+    ``yaw = atan2(2 (w z + x y), w² + x² − y² − z²)``, the z-y-x Euler yaw; the scale of the
+    quaternion cancels, so no normalisation is needed (a zero quaternion gives 0).
+
+    Args:
+        qx: quaternion x component(s).
+        qy: quaternion y component(s).
+        qz: quaternion z component(s).
+        qw: quaternion w component(s).
+
+    Returns:
+        Yaw [rad] in [−π, π], as a float64 array of the broadcast shape (0-d for scalars).
+    """
+    x, y, z, w = (np.asarray(q, dtype=np.float64) for q in (qx, qy, qz, qw))
+    yaw: FloatArray = np.arctan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)
+    return yaw

@@ -12,16 +12,17 @@ import math
 from typing import TYPE_CHECKING
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Twist, TwistStamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
+from nav_msgs.msg import Odometry, Path
 
 from hrbr_fuzzy_nav.errors import ControlError
-from hrbr_fuzzy_nav.evaluation.replay import quaternion_to_yaw
+from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
 from hrbr_fuzzy_nav.types import Command, Pose2D
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
 
+    from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.base import VehicleState
 
 __all__ = [
@@ -32,6 +33,7 @@ __all__ = [
     'stamp_to_ns',
     'twist_to_command',
     'vehicle_state_to_odometry',
+    'waypoints_to_path',
 ]
 
 _NS_PER_S = 1_000_000_000
@@ -208,3 +210,34 @@ def vehicle_state_to_odometry(
     twist.angular.z = float(state.omega_radps)
     msg.twist.covariance = _covariance(twist_covariance, 'twist_covariance')
     return msg
+
+
+def waypoints_to_path(waypoints: FloatArray, *, frame_id: str, stamp: Time) -> Path:
+    """Course waypoints (shape (N, 2) [m]) → ``nav_msgs/Path``, each pose facing its segment.
+
+    Args:
+        waypoints: the course.
+        frame_id: the frame of the path and of every pose (``odom``).
+        stamp: the header stamp of the path and its poses.
+
+    Returns:
+        The message; the last pose keeps the heading of the last segment.
+    """
+    path = Path()
+    path.header.frame_id = frame_id
+    path.header.stamp = stamp
+    count = len(waypoints)
+    for i in range(count):
+        j = min(i, count - 2) if count > 1 else 0
+        dx = float(waypoints[j + 1][0] - waypoints[j][0]) if count > 1 else 1.0
+        dy = float(waypoints[j + 1][1] - waypoints[j][1]) if count > 1 else 0.0
+        yaw = math.atan2(dy, dx)
+        pose = PoseStamped()
+        pose.header.frame_id = frame_id
+        pose.header.stamp = stamp
+        pose.pose.position.x = float(waypoints[i][0])
+        pose.pose.position.y = float(waypoints[i][1])
+        pose.pose.orientation.z = math.sin(yaw / 2.0)
+        pose.pose.orientation.w = math.cos(yaw / 2.0)
+        path.poses.append(pose)
+    return path

@@ -14,7 +14,8 @@ from rosbags.typesys import Stores, get_typestore
 
 from hrbr_fuzzy_nav.errors import BagError, BagInputError, CourseError, InputError
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
-from hrbr_fuzzy_nav.evaluation.replay import quaternion_to_yaw, read_bag, score_bag
+from hrbr_fuzzy_nav.evaluation.replay import read_bag, score_bag
+from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
 from hrbr_fuzzy_nav.geometry.course import load_course, make_course
 from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
 
@@ -48,7 +49,13 @@ def _assert_same_run(bag: BagData, run: RecordedRun, n_odom: int | None = None) 
 def _assert_same_commands(bag: BagData, run: RecordedRun, n_cmd: int | None = None) -> None:
     n = run.linear_vel.size if n_cmd is None else n_cmd
     assert bag.commands is not None
-    np.testing.assert_array_equal(bag.commands.t_s, run.cmd_stamp_ns[:n] / 1e9)
+    expected_ns = run.cmd_stamp_ns[:n]
+    if bag.time_source == 'header' and bag.cmd_topic and bag.topics[bag.cmd_topic] == TWIST:
+        # Plain Twist has only its log time; replay moves it onto the odometry header clock,
+        # which the recorder logged 0.5 ms late (record_run).
+        np.testing.assert_allclose(bag.commands.t_s, (expected_ns - 500_000) / 1e9, atol=1e-9)
+        return
+    np.testing.assert_array_equal(bag.commands.t_s, expected_ns / 1e9)
     np.testing.assert_array_equal(bag.commands.linear_vel, run.linear_vel[:n])
     np.testing.assert_array_equal(bag.commands.angular_vel, run.angular_vel[:n])
 
@@ -537,3 +544,18 @@ def test_bag_errors_are_bag_errors(tmp_path: Path) -> None:
     assert issubclass(BagInputError, BagError)
     with pytest.raises(BagError):
         read_bag(tmp_path / 'missing')
+
+
+def test_log_timed_commands_move_onto_a_simulated_odometry_clock() -> None:
+    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+
+    # Odometry stamped in sim time 0, 0.02, 0.04 s but logged on a wall clock running 10x
+    # faster from 1000 s; each command is logged 1 ms (wall) after the pose it answers, and one
+    # came before any pose.
+    odom_log_s = np.array([1000.000, 1000.002, 1000.004])
+    odom_header_s = np.array([0.0, 0.02, 0.04])
+    cmd_log_s = np.array([999.999, 1000.001, 1000.003, 1000.0051])
+    commands = CommandLog(t_s=cmd_log_s, linear_vel=np.ones(4), angular_vel=np.zeros(4))
+    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s)
+    np.testing.assert_allclose(moved.t_s, [-0.001, 0.001, 0.021, 0.0411], atol=1e-9)
+    np.testing.assert_array_equal(moved.linear_vel, commands.linear_vel)
