@@ -41,6 +41,7 @@ setup(
         'pin>=2.7',
         'rosbags>=0.10',
         'mcap>=1.1',
+        'tqdm>=4.60',
     ],
     extras_require={
         'ros': [
@@ -56,6 +57,7 @@ setup(
             'ruff>=0.6',
             'mypy>=1.11',
             'types-PyYAML',
+            'types-tqdm',
         ],
     },
     zip_safe=True,
@@ -66,6 +68,9 @@ setup(
     entry_points={
         'console_scripts': [
             'hrbr-nav = hrbr_fuzzy_nav.cli:entry_point',
+            'hrbr_controller = hrbr_fuzzy_nav.ros.controller_node:entry_point',
+            'hrbr_evaluator = hrbr_fuzzy_nav.ros.evaluator_node:entry_point',
+            'jackal_sim = sim_jackal.ros.sim_node:entry_point',
         ],
     },
 )

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 
 __all__ = ['build_parser', 'entry_point', 'main']
 
-COMMAND_MODULES: tuple[str, ...] = ('courses', 'fis', 'score')
+COMMAND_MODULES: tuple[str, ...] = ('courses', 'fis', 'run', 'closed_loop', 'score')
 """Modules of :mod:`hrbr_fuzzy_nav.commands`, in the order their commands are listed."""
 
 EXIT_OK = 0

@@ -1,0 +1,305 @@
+"""Run the simulator, the controller and the evaluator as three OS processes (no rclpy here).
+
+The nodes are the installed executables (``jackal_sim``, ``hrbr_controller``,
+``hrbr_evaluator``), started with ``--ros-args -p ...`` in their own ROS domain with discovery
+kept on this machine. The run ends when the evaluator exits (it does so once the controller
+reports the course complete, or at its time limit); then the controller and the simulator are
+stopped with SIGINT (then SIGTERM, then SIGKILL if they hang) and the evaluator's
+``score.json`` is returned.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import json
+import os
+from pathlib import Path
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from typing import IO, TYPE_CHECKING
+
+from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping, Sequence
+
+__all__ = [
+    'ClosedLoopResult',
+    'NodeProcess',
+    'find_executable',
+    'node_command',
+    'ros_environment',
+    'run_closed_loop',
+    'stop_process',
+]
+
+EXECUTABLES = ('jackal_sim', 'hrbr_controller', 'hrbr_evaluator')
+READY_MARKERS = {'hrbr_evaluator': 'recording to', 'hrbr_controller': 'law '}
+"""What each node logs once its subscriptions exist."""
+
+
+def find_executable(name: str) -> str:
+    """Locate an installed node executable: beside this Python, on PATH, or in an ament prefix.
+
+    Raises:
+        HrbrFuzzyNavError: it is not installed anywhere.
+    """
+    beside = Path(sys.executable).parent / name
+    if beside.is_file():
+        return str(beside)
+    found = shutil.which(name)
+    if found:
+        return found
+    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
+        candidate = Path(prefix) / 'lib' / 'hrbr_fuzzy_nav' / name
+        if prefix and candidate.is_file():
+            return str(candidate)
+    msg = f'executable {name!r} not found (install the package: pip install -e . or colcon build)'
+    raise HrbrFuzzyNavError(msg)
+
+
+def ros_environment(domain_id: int, base: Mapping[str, str] | None = None) -> dict[str, str]:
+    """Return an environment for nodes in ``domain_id`` with discovery on localhost only."""
+    env = dict(os.environ if base is None else base)
+    env['ROS_DOMAIN_ID'] = str(domain_id)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env.pop('ROS_LOCALHOST_ONLY', None)  # deprecated in Jazzy; the range above replaces it
+    env['PYTHONUNBUFFERED'] = '1'
+    env.setdefault('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp')
+    return env
+
+
+def _format_value(value: object) -> str:
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str):
+        # Quote so ROS reads "1" or "" as a string, not a number or nothing.
+        return json.dumps(value)
+    return str(value)
+
+
+def node_command(name: str, parameters: Mapping[str, object]) -> list[str]:
+    """Return the command line that starts node executable ``name`` with ``parameters``."""
+    command = [find_executable(name), '--ros-args']
+    for key, value in parameters.items():
+        command += ['-p', f'{key}:={_format_value(value)}']
+    return command
+
+
+@dataclass
+class NodeProcess:
+    """A started node: its name, process and log file."""
+
+    name: str
+    process: subprocess.Popen[bytes]
+    log_path: Path
+
+    @classmethod
+    def start(
+        cls,
+        name: str,
+        parameters: Mapping[str, object],
+        *,
+        env: Mapping[str, str],
+        log_dir: Path,
+    ) -> NodeProcess:
+        """Start executable ``name`` with its output in ``log_dir/<name>.log``."""
+        log_path = log_dir / f'{name}.log'
+        with log_path.open('wb') as log:
+            process = subprocess.Popen(  # noqa: S603 - our own executables, no shell
+                node_command(name, parameters),
+                env=dict(env),
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                stdin=subprocess.DEVNULL,
+            )
+        return cls(name, process, log_path)
+
+    def wait_for(self, marker: str, *, timeout_s: float = 30.0) -> None:
+        """Wait until the node's output contains ``marker``.
+
+        Raises:
+            HrbrFuzzyNavError: the node exited, or ``marker`` did not appear in ``timeout_s``.
+        """
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if marker in self.log_path.read_text(encoding='utf-8', errors='replace'):
+                return
+            code = self.process.poll()
+            if code is not None:
+                msg = f'{self.name} exited with {code} at start-up:\n{self.log_tail()}'
+                raise HrbrFuzzyNavError(msg)
+            time.sleep(0.05)
+        msg = f'{self.name}: no {marker!r} within {timeout_s:g} s:\n{self.log_tail()}'
+        raise HrbrFuzzyNavError(msg)
+
+    def log_tail(self, lines: int = 15) -> str:
+        """Return the last ``lines`` lines of the node's output."""
+        text = self.log_path.read_text(encoding='utf-8', errors='replace')
+        return '\n'.join(text.splitlines()[-lines:])
+
+
+def stop_process(process: subprocess.Popen[bytes], *, timeout_s: float = 10.0) -> int:
+    """Stop ``process``: SIGINT, then SIGTERM, then SIGKILL, waiting ``timeout_s`` for each."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        if process.poll() is not None:
+            break
+        process.send_signal(sig)
+        try:
+            process.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            continue
+    return process.wait()
+
+
+@dataclass(frozen=True)
+class ClosedLoopResult:
+    """The outcome of one cross-process run.
+
+    Attributes:
+        score: the evaluator's ``score.json``.
+        bag_path: the recorded bag directory.
+        exit_codes: each node's exit code.
+        wall_time_s: wall-clock time of the run [s].
+    """
+
+    score: Mapping[str, object]
+    bag_path: Path
+    exit_codes: Mapping[str, int]
+    wall_time_s: float
+
+
+def run_closed_loop(
+    *,
+    course: str,
+    law: str,
+    out_dir: Path,
+    model: str = 'dynamic',
+    lockstep: bool = True,
+    real_time_factor: float = 0.0,
+    domain_id: int | None = None,
+    speed_mps: float = 2.0,
+    max_angular_velocity: float = 4.0,
+    lookahead_distance: float = 0.5,
+    far_point_k: float = 0.95,
+    delay_s: float = 0.075,
+    odom_rate_hz: float = 50.0,
+    time_limit_s: float = 0.0,
+    timeout_s: float = 1800.0,
+    plot: bool = False,
+    extra_parameters: Mapping[str, Mapping[str, object]] | None = None,
+    log: IO[str] | None = None,
+) -> ClosedLoopResult:
+    """Run one course across three processes and return the evaluator's score.
+
+    Args:
+        course: course name or path.
+        law: ``hrbr_fuzzy`` or ``pure_pursuit``.
+        out_dir: a new folder for the bag and the node logs.
+        model: simulator model, ``dynamic`` or ``kinematic``.
+        lockstep: the simulator waits for each command (deterministic).
+        real_time_factor: simulator pacing; 0 = as fast as possible.
+        domain_id: ROS domain; derived from the process id if None.
+        speed_mps: commanded speed [m/s].
+        max_angular_velocity: ω limit [rad/s].
+        lookahead_distance: pure pursuit lookahead [m].
+        far_point_k: far point factor [1].
+        delay_s: the simulator's command delay [s].
+        odom_rate_hz: odometry rate of the simulator [Hz].
+        time_limit_s: the evaluator stops after this much odometry time; 0 = none [s].
+        timeout_s: wall-clock limit of the whole run [s].
+        plot: the evaluator draws score.png.
+        extra_parameters: more parameters per executable name.
+        log: where to write progress lines (None: quiet).
+
+    Raises:
+        InputError: ``out_dir`` exists already and is not empty.
+        HrbrFuzzyNavError: a node failed or the run timed out.
+    """
+    if out_dir.exists() and any(out_dir.iterdir()):
+        msg = f'{out_dir}: output folder exists and is not empty'
+        raise InputError(msg)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    domain = domain_id if domain_id is not None else 1 + os.getpid() % 100
+    env = ros_environment(domain)
+    bag_path = out_dir / 'bag'
+    extra = extra_parameters or {}
+    parameters: dict[str, dict[str, object]] = {
+        'jackal_sim': {
+            'model': model,
+            'course': course,
+            'lockstep': lockstep,
+            'real_time_factor': real_time_factor,
+            'delay': delay_s,
+            'odom_rate': odom_rate_hz,
+            'wait_for_subscribers': 2,
+        },
+        'hrbr_controller': {
+            'law': law,
+            'course': course,
+            'linear_velocity': speed_mps,
+            'max_angular_velocity': max_angular_velocity,
+            'lookahead_distance': lookahead_distance,
+            'far_point_k': far_point_k,
+            'control_rate': 0.0,
+        },
+        'hrbr_evaluator': {
+            'bag_path': str(bag_path),
+            'course': course,
+            'law': law,
+            'linear_velocity': speed_mps,
+            'max_angular_velocity': max_angular_velocity,
+            'far_point_k': far_point_k,
+            'time_limit': time_limit_s,
+            'plot': plot,
+        },
+    }
+    for name, values in extra.items():
+        parameters[name].update(values)
+    started = time.monotonic()
+    nodes: dict[str, NodeProcess] = {}
+    try:
+        # The evaluator and the controller first, so no odometry is published unrecorded.
+        for name in ('hrbr_evaluator', 'hrbr_controller', 'jackal_sim'):
+            nodes[name] = NodeProcess.start(name, parameters[name], env=env, log_dir=out_dir)
+            if log is not None:
+                print(f'started {name} (pid {nodes[name].process.pid}, domain {domain})', file=log)
+            if name in READY_MARKERS:
+                nodes[name].wait_for(READY_MARKERS[name])
+        evaluator = nodes['hrbr_evaluator'].process
+        while evaluator.poll() is None:
+            for name in ('jackal_sim', 'hrbr_controller'):
+                code = nodes[name].process.poll()
+                if code is not None:
+                    msg = f'{name} exited with {code} mid-run:\n{nodes[name].log_tail()}'
+                    raise HrbrFuzzyNavError(msg)
+            if time.monotonic() - started > timeout_s:
+                msg = f'closed loop did not finish within {timeout_s:g} s'
+                raise HrbrFuzzyNavError(msg)
+            time.sleep(0.05)
+    finally:
+        codes = {name: stop_process(node.process) for name, node in nodes.items()}
+    score_path = bag_path / 'score.json'
+    if not score_path.is_file():
+        tail = nodes['hrbr_evaluator'].log_tail() if 'hrbr_evaluator' in nodes else ''
+        msg = f'the evaluator wrote no {score_path}:\n{tail}'
+        raise HrbrFuzzyNavError(msg)
+    score = json.loads(score_path.read_text(encoding='utf-8'))
+    return ClosedLoopResult(score, bag_path, codes, time.monotonic() - started)
+
+
+def summarise(results: Sequence[ClosedLoopResult]) -> str:
+    """Return one line per result: course, law, RMSE, max error, CCT."""
+    lines = []
+    for r in results:
+        s = r.score
+        lines.append(
+            f'{s.get("course")} {s.get("law")}: completed={s.get("completed")} '
+            f'RMSE {s.get("rmse_m")} m, max {s.get("max_error_m")} m, CCT {s.get("cct_s")} s'
+        )
+    return '\n'.join(lines)

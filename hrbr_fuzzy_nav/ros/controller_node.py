@@ -1,0 +1,308 @@
+"""``hrbr_controller``: odometry in, velocity commands out, with the law chosen by a parameter.
+
+Thin shell over :mod:`hrbr_fuzzy_nav.control.supervisor`: convert the message, ask the
+supervisor, publish. Topics (relative, so a namespace and remapping apply):
+
+* sub ``odometry/filtered`` (nav_msgs/Odometry)
+* pub ``cmd_vel`` (geometry_msgs/Twist, or TwistStamped with ``cmd_vel_stamped``)
+* pub ``~/course`` (nav_msgs/Path, transient local), ``~/aim_point`` (geometry_msgs/PointStamped),
+  ``~/errors`` (std_msgs/Float64MultiArray: dist_err_line, theta_far, theta_near,
+  theta_lookahead, dist_err_target, segment, unsaturated ω), ``~/fired_rules``
+  (std_msgs/Int32MultiArray), ``~/status`` (std_msgs/String holding JSON, transient local)
+
+The robot is told to stop (a zero command, several times) when the course is complete, when
+odometry is stale or unusable, and on SIGINT/SIGTERM.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import signal
+import sys
+import time
+from typing import TYPE_CHECKING
+
+from geometry_msgs.msg import PointStamped, Twist, TwistStamped
+from nav_msgs.msg import Odometry, Path
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from std_msgs.msg import Float64MultiArray, Int32MultiArray, String
+
+from hrbr_fuzzy_nav.control.settings import (
+    CONTROLLER_SETTINGS_SCHEMA,
+    ControllerSettings,
+    build_controller,
+)
+from hrbr_fuzzy_nav.control.supervisor import STOP_COMMAND, Status
+from hrbr_fuzzy_nav.errors import ControlError, HrbrFuzzyNavError
+from hrbr_fuzzy_nav.ros.conversions import (
+    command_to_twist,
+    command_to_twist_stamped,
+    odometry_to_pose2d,
+    stamp_to_ns,
+    waypoints_to_path,
+)
+from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
+
+if TYPE_CHECKING:
+    from rcl_interfaces.msg import SetParametersResult
+    from rclpy.parameter import Parameter
+    from rclpy.timer import Timer
+
+    from hrbr_fuzzy_nav.control.supervisor import SupervisorOutput
+    from hrbr_fuzzy_nav.types import Command
+
+__all__ = ['ControllerNode', 'main']
+
+LATCHED = QoSProfile(
+    depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
+)
+STOP_REPEATS = 3
+"""How many zero commands are sent on every transition into a stop and at shutdown."""
+
+
+class ControllerNode(Node):
+    """The path-tracking controller node (module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__('hrbr_controller')
+        declare_settings(self, CONTROLLER_SETTINGS_SCHEMA)
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.settings = ControllerSettings().with_values(
+            parameter_values(self, CONTROLLER_SETTINGS_SCHEMA)
+        )
+        self.course, self.supervisor = build_controller(self.settings)  # fails fast
+        self._pending: tuple[ControllerSettings, object] | None = None
+        self.commands_published = 0
+        self.odometry_received = 0
+        self._last_log_s: dict[str, float] = {}
+
+        stamped = self.settings.cmd_vel_stamped
+        self._cmd_pub = self.create_publisher(TwistStamped if stamped else Twist, 'cmd_vel', 10)
+        self._path_pub = self.create_publisher(Path, '~/course', LATCHED)
+        self._status_pub = self.create_publisher(String, '~/status', LATCHED)
+        self._aim_pub = self.create_publisher(PointStamped, '~/aim_point', 10)
+        self._errors_pub = self.create_publisher(Float64MultiArray, '~/errors', 10)
+        self._rules_pub = self.create_publisher(Int32MultiArray, '~/fired_rules', 10)
+        self.create_subscription(Odometry, 'odometry/filtered', self._on_odometry, 100)
+        self._timer: Timer | None = None
+        self._configure_timers()
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        self._publish_course()
+        self._publish_status(Status.WAITING, 'waiting for odometry')
+        self.get_logger().info(
+            f'law {self.settings.law} on course {self.course.name} '
+            f'({len(self.course.waypoints)} waypoints, {self.course.length_m:.2f} m), '
+            f'v = {self.settings.linear_velocity} m/s'
+        )
+
+    # -- time and logging -------------------------------------------------------------
+    def _now_s(self) -> float:
+        return self._steady.now().nanoseconds * 1e-9
+
+    def _log_throttled(self, key: str, text: str, period_s: float = 5.0) -> None:
+        now_s = self._now_s()
+        if now_s - self._last_log_s.get(key, -math.inf) >= period_s:
+            self._last_log_s[key] = now_s
+            self.get_logger().warning(text)
+
+    # -- parameters -------------------------------------------------------------------
+    def _validate_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
+        from rcl_interfaces.msg import SetParametersResult  # noqa: PLC0415
+
+        values = {p.name: p.value for p in parameters}
+        try:
+            settings = self.settings.with_values(values)
+            built = build_controller(settings)
+        except HrbrFuzzyNavError as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        self._pending = (settings, built)
+        return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, parameters: list[Parameter]) -> None:  # noqa: ARG002
+        if self._pending is None:
+            return
+        settings, built = self._pending
+        self._pending = None
+        self.settings = settings
+        self.course, self.supervisor = built  # type: ignore[misc]
+        self._configure_timers()
+        self._publish_course()
+        self._send_stop()
+        self._publish_status(Status.WAITING, 'parameters changed: tracking restarted')
+        self.get_logger().info(f'now {settings.law} on course {self.course.name}')
+
+    def _configure_timers(self) -> None:
+        if self._timer is not None:
+            self.destroy_timer(self._timer)
+        rate = self.settings.control_rate
+        if rate > 0.0:
+            self._timer = self.create_timer(1.0 / rate, self._on_control_timer, clock=self._steady)
+        else:  # per-message control; a watchdog still stops a robot whose odometry went silent
+            period = min(0.05, self.settings.odom_timeout / 4.0)
+            self._timer = self.create_timer(period, self._on_watchdog, clock=self._steady)
+
+    # -- callbacks --------------------------------------------------------------------
+    def _on_odometry(self, msg: Odometry) -> None:
+        self.odometry_received += 1
+        now_s = self._now_s()
+        try:
+            pose = odometry_to_pose2d(msg)
+        except ControlError as err:
+            self.supervisor.bad_odometry(f'bad odometry: {err}', received_s=now_s)
+            self._log_throttled('bad_odom', f'bad odometry ignored: {err}')
+            if self.settings.control_rate <= 0.0:
+                self._act(self.supervisor.decide(now_s))
+            return
+        stamp_s = stamp_to_ns(msg.header.stamp) * 1e-9
+        if not self.supervisor.odometry(pose, stamp_s=stamp_s, received_s=now_s):
+            self._log_throttled(
+                'stale_stamp',
+                f'odometry with a stamp at or before the last one ignored '
+                f'({self.supervisor.ignored_stamps} so far)',
+            )
+            return
+        if self.settings.control_rate <= 0.0:
+            self._act(self.supervisor.decide(now_s))
+
+    def _on_control_timer(self) -> None:
+        self._act(self.supervisor.decide(self._now_s()))
+
+    def _on_watchdog(self) -> None:
+        out = self.supervisor.watchdog(self._now_s())
+        if out is not None:
+            self._act(out)
+
+    # -- output -----------------------------------------------------------------------
+    def _act(self, out: SupervisorOutput) -> None:
+        if out.changed:
+            self._publish_status(out.status, out.reason)
+            if out.status is Status.STOPPED:
+                self.get_logger().warning(f'stopping the robot: {out.reason}')
+            elif out.status is Status.COMPLETE:
+                self.get_logger().info('course complete: robot stopped')
+        if out.status is not Status.RUNNING and out.changed:
+            self._send_stop()
+            return
+        self._publish_command(out.command)
+        diag = out.diagnostics
+        if diag is None:
+            return
+        e = diag.errors
+        self._errors_pub.publish(
+            Float64MultiArray(
+                data=[
+                    e.dist_err_line,
+                    e.theta_far,
+                    e.theta_near,
+                    e.theta_lookahead,
+                    e.dist_err_target,
+                    float(diag.segment),
+                    diag.unsaturated_angular_vel,
+                ]
+            )
+        )
+        self._rules_pub.publish(Int32MultiArray(data=list(diag.fired_rules)))
+        point = PointStamped()
+        point.header.frame_id = self.settings.odom_frame_id
+        point.header.stamp = self.get_clock().now().to_msg()
+        point.point.x, point.point.y = diag.aim_point
+        self._aim_pub.publish(point)
+
+    def _publish_command(self, command: Command) -> None:
+        if not (math.isfinite(command.linear_vel) and math.isfinite(command.angular_vel)):
+            command = STOP_COMMAND  # the supervisor already guarantees this; never send NaN
+        if self.settings.cmd_vel_stamped:
+            msg = command_to_twist_stamped(
+                command,
+                stamp=self.get_clock().now().to_msg(),
+                frame_id=self.settings.base_frame_id,
+            )
+        else:
+            msg = command_to_twist(command)
+        self._cmd_pub.publish(msg)
+        self.commands_published += 1
+
+    def _send_stop(self) -> None:
+        for _ in range(STOP_REPEATS):
+            self._publish_command(STOP_COMMAND)
+
+    def _publish_course(self) -> None:
+        self._path_pub.publish(
+            waypoints_to_path(
+                self.course.waypoints,
+                frame_id=self.settings.odom_frame_id,
+                stamp=self.get_clock().now().to_msg(),
+            )
+        )
+
+    def _publish_status(self, status: Status, reason: str) -> None:
+        self._status_pub.publish(
+            String(
+                data=json.dumps(
+                    {
+                        'state': status.value,
+                        'reason': reason,
+                        'law': self.settings.law,
+                        'course': self.course.name,
+                        'commands_published': self.commands_published,
+                        'odometry_received': self.odometry_received,
+                    }
+                )
+            )
+        )
+
+    def shutdown(self, reason: str) -> None:
+        """Stop the robot and publish the final status (call before the context goes)."""
+        self._send_stop()
+        self._publish_status(Status.STOPPED, reason)
+        self.get_logger().info(
+            f'{reason}: {self.commands_published} commands published, '
+            f'{self.odometry_received} odometry messages received'
+        )
+        time.sleep(0.05)  # let the last messages leave before the context shuts down
+
+
+class _StopRequested(Exception):  # noqa: N818 - a control-flow signal, not an error
+    """Raised from a signal handler so the node can stop the robot before exiting."""
+
+
+def _raise_stop(signum: int, frame: object) -> None:  # noqa: ARG001
+    raise _StopRequested(signal.Signals(signum).name)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the controller node until SIGINT/SIGTERM; the robot is stopped on the way out."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _raise_stop)
+    signal.signal(signal.SIGTERM, _raise_stop)
+    node: ControllerNode | None = None
+    code = 0
+    reason = 'shutdown'
+    try:
+        node = ControllerNode()
+        while rclpy.ok():
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except _StopRequested as stop:
+        reason = f'stopped by {stop}'
+    except HrbrFuzzyNavError as err:
+        print(f'error: {err}', file=sys.stderr)
+        code = 2
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if node is not None:
+            node.shutdown(reason)
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+def entry_point() -> None:
+    """Console-script entry point."""
+    sys.exit(main())

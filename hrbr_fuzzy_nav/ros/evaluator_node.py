@@ -1,0 +1,294 @@
+"""``hrbr_evaluator``: record a run as a rosbag2 (MCAP) bag and score it with the one score().
+
+Subscribes (serialized, so nothing is decoded or re-encoded) to the odometry, the command,
+the controller's course and status and ``/clock``, and writes them with
+:class:`~hrbr_fuzzy_nav.evaluation.recorder.BagRecorder`. Recording stops when the controller's
+status says ``complete`` or at ``time_limit`` (simulated/odometry time since the first odometry
+message); then the bag is closed, scored from disk by
+:func:`~hrbr_fuzzy_nav.evaluation.replay.score_bag` (the same code that scores a bag from a real
+robot) and ``score.json`` (and ``score.png`` with ``plot``) is written beside it. On SIGINT or
+SIGTERM the bag is closed readable and ``score.json`` marks the run incomplete.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+from pathlib import Path
+import signal
+import sys
+import time
+from typing import TYPE_CHECKING
+
+from geometry_msgs.msg import Twist, TwistStamped
+from nav_msgs.msg import Odometry
+from nav_msgs.msg import Path as PathMsg
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+
+from hrbr_fuzzy_nav.control.settings import SettingSpec
+from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError
+from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
+
+__all__ = ['EVALUATOR_SETTINGS_SCHEMA', 'EvaluatorNode', 'main']
+
+EVALUATOR_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
+    SettingSpec(
+        'bag_path', '', 'new bag directory; empty = runs/<course>_<law>_<time>', read_only=True
+    ),
+    SettingSpec('course', 'course2_c', 'course to score against (name or path)', read_only=True),
+    SettingSpec('law', '', 'law name, for the record only', read_only=True),
+    SettingSpec(
+        'linear_velocity',
+        2.0,
+        'commanded speed, for the paper CCT [m/s]',
+        0.01,
+        10.0,
+        read_only=True,
+    ),
+    SettingSpec(
+        'max_angular_velocity',
+        4.0,
+        'ω limit, for the saturation fraction [rad/s]',
+        0.01,
+        10.0,
+        read_only=True,
+    ),
+    SettingSpec(
+        'far_point_k', 0.95, 'far point factor of the scoring tracker', 0.0, 1.0, read_only=True
+    ),
+    SettingSpec(
+        'time_limit',
+        0.0,
+        'stop after this much odometry time [s]; 0 = no limit',
+        0.0,
+        1e6,
+        read_only=True,
+    ),
+    SettingSpec('odom_topic', 'odometry/filtered', 'odometry topic', read_only=True),
+    SettingSpec('cmd_topic', 'cmd_vel', 'command topic', read_only=True),
+    SettingSpec('cmd_vel_stamped', False, 'the command is TwistStamped', read_only=True),
+    SettingSpec('status_topic', '/hrbr_controller/status', 'controller status', read_only=True),
+    SettingSpec('course_topic', '/hrbr_controller/course', 'controller course', read_only=True),
+    SettingSpec('plot', False, 'draw score.png beside the bag', read_only=True),
+    SettingSpec(
+        'stop_on_complete', True, 'stop recording when the status says complete', read_only=True
+    ),
+)
+
+LATCHED = QoSProfile(
+    depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
+)
+STREAM = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
+
+
+class EvaluatorNode(Node):
+    """The evaluator node (module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__('hrbr_evaluator')
+        declare_settings(self, EVALUATOR_SETTINGS_SCHEMA)
+        self.values = parameter_values(self, EVALUATOR_SETTINGS_SCHEMA)
+        from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder  # noqa: PLC0415
+        from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+
+        self.course = load_course(str(self.values['course']))  # fail fast on a bad course
+        self.bag_path = self._bag_path()
+        stamped = bool(self.values['cmd_vel_stamped'])
+        cmd_type = TwistStamped if stamped else Twist
+        topics = {
+            self._resolve(str(self.values['odom_topic'])): (
+                Odometry,
+                'nav_msgs/msg/Odometry',
+                STREAM,
+            ),
+            self._resolve(str(self.values['cmd_topic'])): (
+                cmd_type,
+                f'geometry_msgs/msg/{cmd_type.__name__}',
+                STREAM,
+            ),
+            self._resolve(str(self.values['status_topic'])): (
+                String,
+                'std_msgs/msg/String',
+                LATCHED,
+            ),
+            self._resolve(str(self.values['course_topic'])): (
+                PathMsg,
+                'nav_msgs/msg/Path',
+                LATCHED,
+            ),
+            '/clock': (Clock, 'rosgraph_msgs/msg/Clock', STREAM),
+        }
+        self.recorder: BagRecorder = BagRecorder(
+            self.bag_path, topics={topic: spec[1] for topic, spec in topics.items()}
+        )
+        self.odom_topic = self._resolve(str(self.values['odom_topic']))
+        self.status_topic = self._resolve(str(self.values['status_topic']))
+        self.done_reason = ''
+        self._first_odom_ns: int | None = None
+        for topic, (msg_type, _, qos) in topics.items():
+            self.create_subscription(
+                msg_type, topic, self._make_callback(topic, msg_type), qos, raw=True
+            )
+        self.get_logger().info(f'recording to {self.bag_path}')
+
+    def _resolve(self, topic: str) -> str:
+        return self.resolve_topic_name(topic)
+
+    def _bag_path(self) -> Path:
+        given = str(self.values['bag_path'])
+        if given:
+            return Path(given)
+        stamp = datetime.datetime.now(tz=datetime.timezone.utc).strftime('%Y%m%dT%H%M%S')
+        law = str(self.values['law']) or 'run'
+        return Path('runs') / f'{self.course.name}_{law}_{stamp}'
+
+    def _make_callback(self, topic: str, msg_type: type) -> Callable[[bytes], None]:
+        def callback(data: bytes) -> None:
+            if self.recorder.closed:
+                return
+            now_ns = self.get_clock().now().nanoseconds
+            self.recorder.write(topic, now_ns if now_ns > 0 else time.time_ns(), data)
+            if topic == self.odom_topic:
+                self._check_time_limit(deserialize_message(data, msg_type))
+            elif topic == self.status_topic:
+                state = json.loads(deserialize_message(data, msg_type).data).get('state')
+                if (
+                    state == 'complete'
+                    and not self.done_reason
+                    and self.values['stop_on_complete']
+                ):
+                    self.done_reason = 'course complete'
+
+        return callback
+
+    def _check_time_limit(self, msg: Odometry) -> None:
+        limit_s = float(self.values['time_limit'])
+        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        if self._first_odom_ns is None:
+            self._first_odom_ns = stamp_ns
+        if (
+            not self.done_reason
+            and limit_s > 0.0
+            and (stamp_ns - self._first_odom_ns) * 1e-9 >= limit_s
+        ):
+            self.done_reason = f'time limit of {limit_s:g} s reached'
+
+    def finish(self, *, interrupted: str = '') -> dict[str, object]:
+        """Close the bag, score it from disk and write ``score.json``; return its content."""
+        counts = dict(self.recorder.counts)
+        self.recorder.close()
+        result: dict[str, object] = {
+            'bag': str(self.bag_path),
+            'course': self.course.name,
+            'law': str(self.values['law']),
+            'counts': counts,
+            'stop_reason': interrupted or self.done_reason,
+            'interrupted': bool(interrupted),
+        }
+        try:
+            from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415
+
+            score, _ = score_bag(
+                self.bag_path,
+                course=self.course,
+                speed_mps=float(self.values['linear_velocity']),
+                odom_topic=self.odom_topic,
+                max_angular_velocity=float(self.values['max_angular_velocity']),
+                far_point_k=float(self.values['far_point_k']),
+            )
+            result.update(score.to_dict())
+            if interrupted:
+                result['completed'] = False
+        except HrbrFuzzyNavError as err:
+            result['error'] = str(err)
+            result['completed'] = False
+        (self.bag_path / 'score.json').write_text(
+            json.dumps(result, indent=2, sort_keys=True, default=_json_default) + '\n',
+            encoding='utf-8',
+        )
+        if bool(self.values['plot']) and 'error' not in result:
+            self._plot()
+        self.get_logger().info(_summary(result))
+        return result
+
+    def _plot(self) -> None:
+        from hrbr_fuzzy_nav.evaluation.replay import plot_run, read_bag  # noqa: PLC0415
+        from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
+
+        run = plot_run(
+            read_bag(self.bag_path, odom_topic=self.odom_topic),
+            label=str(self.values['law']) or 'run',
+        )
+        plot_runs(self.course, [run], self.bag_path / 'score.png', title=self.course.name)
+
+
+def _json_default(value: object) -> object:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return str(value)
+
+
+def _summary(result: dict[str, object]) -> str:
+    if 'error' in result:
+        return f'bag {result["bag"]}: not scored: {result["error"]}'
+    return (
+        f'bag {result["bag"]}: {result["course"]} completed={result["completed"]} '
+        f'RMSE {result["rmse_m"]:.4f} m, max {result["max_error_m"]:.4f} m, '
+        f'CCT {result["cct_s"]:.3f} s ({result["stop_reason"]})'
+    )
+
+
+class _StopRequested(Exception):  # noqa: N818 - a control-flow signal
+    """Raised from a signal handler so the bag is closed before exiting."""
+
+
+def _raise_stop(signum: int, frame: object) -> None:  # noqa: ARG001
+    raise _StopRequested(signal.Signals(signum).name)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Record until the course is complete, the time limit, or SIGINT/SIGTERM; then score."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _raise_stop)
+    signal.signal(signal.SIGTERM, _raise_stop)
+    node: EvaluatorNode | None = None
+    code = 0
+    interrupted = ''
+    try:
+        node = EvaluatorNode()
+        while rclpy.ok() and not node.done_reason:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        # Take what is already queued (the last commands before the stop) before closing.
+        deadline = time.monotonic() + 0.2
+        while rclpy.ok() and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.02)
+    except _StopRequested as stop:
+        interrupted = f'interrupted by {stop}'
+    except HrbrFuzzyNavError as err:
+        print(f'error: {err}', file=sys.stderr)
+        code = 2
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if node is not None:
+            node.finish(interrupted=interrupted)
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+def entry_point() -> None:
+    """Console-script entry point."""
+    sys.exit(main())

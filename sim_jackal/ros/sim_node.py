@@ -1,0 +1,279 @@
+"""``jackal_sim``: the headless Jackal simulator as a ROS 2 node.
+
+Owns simulated time: it advances the vehicle model in fixed odometry periods, publishes
+``odometry/filtered`` (nav_msgs/Odometry) and ``/clock`` (rosgraph_msgs/Clock) after each,
+and applies the latest ``cmd_vel`` (geometry_msgs/Twist, or TwistStamped with
+``cmd_vel_stamped``) through :class:`~sim_jackal.command_gate.CommandGate`.
+
+Pacing: ``real_time_factor`` 1.0 runs at wall-clock speed, larger is faster, 0 is as fast as
+possible. With ``lockstep`` the simulator waits, after each odometry message, for the next
+command (up to ``lockstep_timeout`` of wall time) before advancing, so a closed loop across
+processes is deterministic and independent of machine load. ``~/reset`` (std_srvs/Trigger) puts
+the robot back at its start pose at time 0.
+"""
+
+from __future__ import annotations
+
+import math
+import signal
+import sys
+import time
+from typing import TYPE_CHECKING, Any
+
+from geometry_msgs.msg import Twist, TwistStamped
+from nav_msgs.msg import Odometry
+import rclpy
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import Trigger
+
+from hrbr_fuzzy_nav.control.settings import SettingSpec
+from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError
+from hrbr_fuzzy_nav.ros.conversions import (
+    ns_to_stamp,
+    twist_to_command,
+    vehicle_state_to_odometry,
+)
+from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
+from sim_jackal.command_gate import CommandGate
+from sim_jackal.errors import SimJackalError
+from sim_jackal.models import MODEL_NAMES, make_vehicle
+
+if TYPE_CHECKING:
+    from rcl_interfaces.msg import SetParametersResult
+    from rclpy.parameter import Parameter
+
+    from hrbr_fuzzy_nav.types import Pose2D
+
+__all__ = ['SIM_SETTINGS_SCHEMA', 'SimNode', 'main']
+
+SIM_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
+    SettingSpec('model', 'dynamic', 'vehicle model', choices=MODEL_NAMES, read_only=True),
+    SettingSpec(
+        'dt', 0.0, 'internal physics step [s]; 0 = the model default', 0.0, 0.01, read_only=True
+    ),
+    SettingSpec('delay', 0.075, 'command delay [s]', 0.0, 1.0, read_only=True),
+    SettingSpec('vehicle_config', '', 'vehicle config YAML; empty = shipped', read_only=True),
+    SettingSpec('course', '', 'start on this course (name or path); empty = initial_* pose'),
+    SettingSpec('initial_x', 0.0, 'start x [m]', -1e6, 1e6),
+    SettingSpec('initial_y', 0.0, 'start y [m]', -1e6, 1e6),
+    SettingSpec('initial_yaw', 0.0, 'start yaw [rad]', -math.pi, math.pi),
+    SettingSpec('odom_rate', 50.0, 'odometry rate [Hz]', 1.0, 2000.0, read_only=True),
+    SettingSpec(
+        'real_time_factor', 1.0, 'simulated s per wall s; 0 = as fast as possible', 0.0, 1000.0
+    ),
+    SettingSpec('lockstep', False, 'wait for a command after each odometry message'),
+    SettingSpec(
+        'lockstep_timeout', 1.0, 'longest wait for a command in lockstep [s]', 0.001, 60.0
+    ),
+    SettingSpec(
+        'cmd_timeout', 0.5, 'no command for this long (sim time) stops the wheels [s]', 0.01, 10.0
+    ),
+    SettingSpec('cmd_vel_stamped', False, 'subscribe to TwistStamped', read_only=True),
+    SettingSpec(
+        'wait_for_subscribers',
+        0,
+        'before starting, wait for this many odometry '
+        'subscribers (and, in lockstep, a command publisher), then 0.5 s more',
+        read_only=True,
+    ),
+    SettingSpec('odom_frame_id', 'odom', 'odometry frame', read_only=True),
+    SettingSpec('base_frame_id', 'base_link', 'robot body frame', read_only=True),
+)
+
+
+class SimNode(Node):
+    """The simulator node (module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__('jackal_sim')
+        declare_settings(self, SIM_SETTINGS_SCHEMA)
+        values = parameter_values(self, SIM_SETTINGS_SCHEMA)
+        self.values = values
+        dt = float(values['dt'])
+        self.vehicle = make_vehicle(
+            str(values['model']),
+            delay_s=float(values['delay']),
+            dt_s=dt if dt > 0.0 else None,
+            config_path=str(values['vehicle_config']) or None,
+        )
+        self.gate = CommandGate(cmd_timeout_s=float(values['cmd_timeout']))
+        self.start_pose = self._start_pose(values)
+        self.period_s = 1.0 / float(values['odom_rate'])
+        self.odometry_published = 0
+        self.commands_received = 0
+        self._last_warn_s: dict[str, float] = {}
+        stamped = bool(values['cmd_vel_stamped'])
+        self._cmd_sub = self.create_subscription(
+            TwistStamped if stamped else Twist,
+            'cmd_vel',
+            self._on_command,
+            100,
+        )
+        self._odom_pub = self.create_publisher(Odometry, 'odometry/filtered', 100)
+        self._clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.create_service(Trigger, '~/reset', self._on_reset)
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self._reset_requested = True
+        self.get_logger().info(
+            f'{self.vehicle.name} model, odometry at {1.0 / self.period_s:g} Hz, '
+            f'real-time factor {values["real_time_factor"]}, lockstep {values["lockstep"]}'
+        )
+
+    # -- parameters -------------------------------------------------------------------
+    def _start_pose(self, values: dict[str, Any]) -> Pose2D:
+        from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+        from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
+
+        course = str(values['course'])
+        if course:
+            return load_course(course).start
+        return Pose2D(
+            float(values['initial_x']),
+            float(values['initial_y']),
+            float(values['initial_yaw']),
+        )
+
+    def _validate_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
+        from rcl_interfaces.msg import SetParametersResult  # noqa: PLC0415
+
+        values = dict(self.values)
+        values.update({p.name: p.value for p in parameters})
+        try:
+            start = self._start_pose(values)
+        except HrbrFuzzyNavError as err:
+            return SetParametersResult(successful=False, reason=f'course: {err}')
+        self.values = values
+        self.start_pose = start
+        self.gate.cmd_timeout_s = float(values['cmd_timeout'])
+        return SetParametersResult(successful=True)
+
+    # -- commands and services --------------------------------------------------------
+    def _warn_throttled(self, key: str, text: str) -> None:
+        now = time.monotonic()
+        if now - self._last_warn_s.get(key, -math.inf) > 5.0:
+            self._last_warn_s[key] = now
+            self.get_logger().warning(text)
+
+    def _on_command(self, msg: Twist | TwistStamped) -> None:
+        self.commands_received += 1
+        command = twist_to_command(msg)
+        verdict = self.gate.offer(self.vehicle.state.t_s, command.linear_vel, command.angular_vel)
+        if verdict.reason:
+            self._warn_throttled('rejected' if not verdict.accepted else 'clamped', verdict.reason)
+
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:  # noqa: ARG002
+        self._reset_requested = True
+        response.success = True
+        response.message = (
+            f'reset to x={self.start_pose.x:.3f} y={self.start_pose.y:.3f} '
+            f'yaw={self.start_pose.yaw:.3f}'
+        )
+        return response
+
+    # -- simulation loop --------------------------------------------------------------
+    def _publish_state(self) -> None:
+        state = self.vehicle.state
+        stamp_ns = round(state.t_s * 1e9)
+        self._clock_pub.publish(Clock(clock=ns_to_stamp(stamp_ns)))
+        self._odom_pub.publish(
+            vehicle_state_to_odometry(
+                state,
+                stamp_ns=stamp_ns,
+                frame_id=str(self.values['odom_frame_id']),
+                child_frame_id=str(self.values['base_frame_id']),
+            )
+        )
+        self.odometry_published += 1
+
+    def _reset(self) -> None:
+        pose = self.start_pose
+        self.vehicle.reset(x_m=pose.x, y_m=pose.y, yaw_rad=pose.yaw)
+        self.gate.reset()
+        self._reset_requested = False
+        self._wall_origin = time.monotonic()
+        self._publish_state()
+
+    def _wait_for_peers(self) -> None:
+        wanted = int(self.values['wait_for_subscribers'])
+        if wanted <= 0:
+            return
+        lockstep = bool(self.values['lockstep'])
+        while rclpy.ok() and (
+            self._odom_pub.get_subscription_count() < wanted
+            or (lockstep and self.count_publishers(self._cmd_sub.topic_name) < 1)
+        ):
+            rclpy.spin_once(self, timeout_sec=0.01)
+        settle = time.monotonic() + 0.5  # let the rest of the graph (evaluator ↔ controller) match
+        while rclpy.ok() and time.monotonic() < settle:
+            rclpy.spin_once(self, timeout_sec=0.01)
+        self.get_logger().info(f'{wanted} odometry subscriber(s) matched: starting')
+
+    def run(self) -> None:
+        """Step and publish until the context shuts down (or a signal interrupts)."""
+        self._wait_for_peers()
+        while rclpy.ok():
+            if self._reset_requested:
+                self._reset()
+            seen = self.commands_received
+            if bool(self.values['lockstep']):
+                deadline = time.monotonic() + float(self.values['lockstep_timeout'])
+                while self.commands_received == seen and time.monotonic() < deadline:
+                    rclpy.spin_once(self, timeout_sec=0.001)
+                if self.commands_received == seen:
+                    self._warn_throttled('lockstep', 'lockstep: no command in time, advancing')
+            rclpy.spin_once(self, timeout_sec=0.0)
+            if self._reset_requested:
+                continue
+            t_s = self.vehicle.state.t_s
+            linear_vel, angular_vel = self.gate.command(t_s)
+            state = self.vehicle.step(linear_vel, angular_vel, self.period_s)
+            rtf = float(self.values['real_time_factor'])
+            if rtf > 0.0:
+                target = self._wall_origin + state.t_s / rtf
+                while (remaining := target - time.monotonic()) > 0.0:
+                    rclpy.spin_once(self, timeout_sec=min(remaining, 0.005))
+            self._publish_state()
+
+
+class _StopRequested(Exception):  # noqa: N818 - a control-flow signal
+    """Raised from a signal handler to leave the loop cleanly."""
+
+
+def _raise_stop(signum: int, frame: object) -> None:  # noqa: ARG001
+    raise _StopRequested(signal.Signals(signum).name)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the simulator until SIGINT/SIGTERM."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _raise_stop)
+    signal.signal(signal.SIGTERM, _raise_stop)
+    node: SimNode | None = None
+    code = 0
+    try:
+        node = SimNode()
+        node.run()
+    except _StopRequested:
+        pass
+    except (HrbrFuzzyNavError, SimJackalError) as err:
+        print(f'error: {err}', file=sys.stderr)
+        code = 2
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if node is not None:
+            time.sleep(0.1)  # let the last odometry reach reliable subscribers
+            node.get_logger().info(
+                f'{node.odometry_published} odometry messages published, '
+                f'{node.commands_received} commands received'
+            )
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+def entry_point() -> None:
+    """Console-script entry point."""
+    sys.exit(main())

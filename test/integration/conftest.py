@@ -1,0 +1,100 @@
+"""Fixtures for tests with real ROS 2 processes: a private domain, node processes, a test node.
+
+Every test gets its own ``ROS_DOMAIN_ID`` with discovery on localhost, so parallel runs cannot
+cross-talk. Nodes are the installed executables started with ``subprocess`` (launch_testing is
+not installable from the package index here); they are stopped with SIGINT, then SIGTERM,
+then SIGKILL.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+import itertools
+import os
+from pathlib import Path
+import time
+
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+
+from hrbr_fuzzy_nav.closed_loop import NodeProcess, ros_environment, stop_process
+
+_DOMAINS = itertools.count()
+
+
+def _domain_id() -> int:
+    # 1..200, spread by process so that two suites on one machine rarely meet.
+    return 1 + (os.getpid() * 7 + next(_DOMAINS)) % 200
+
+
+class RosGraph:
+    """The processes of one test, in one ROS domain, plus an in-test rclpy node."""
+
+    def __init__(self, tmp_path: Path) -> None:
+        self.domain_id = _domain_id()
+        self.env = ros_environment(self.domain_id)
+        self.log_dir = tmp_path
+        self.nodes: dict[str, NodeProcess] = {}
+        self._context: Context | None = None
+        self._node: Node | None = None
+        self._executor: SingleThreadedExecutor | None = None
+
+    def start(self, name: str, parameters: dict[str, object], *, ready: str = '') -> NodeProcess:
+        node = NodeProcess.start(name, parameters, env=self.env, log_dir=self.log_dir)
+        self.nodes[name] = node
+        if ready:
+            node.wait_for(ready, timeout_s=60.0)
+        return node
+
+    def stop(self, name: str) -> int:
+        return stop_process(self.nodes[name].process)
+
+    @property
+    def node(self) -> Node:
+        """An rclpy node of the test itself, in the graph's domain."""
+        if self._node is None:
+            os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+            context = Context()
+            rclpy.init(context=context, domain_id=self.domain_id)
+            self._context = context
+            self._node = rclpy.create_node(f'test_probe_{os.getpid()}', context=context)
+            self._executor = SingleThreadedExecutor(context=context)
+            self._executor.add_node(self._node)
+        return self._node
+
+    def spin_for(self, seconds: float) -> None:
+        """Spin the test node for ``seconds``."""
+        self.spin_until(lambda: False, timeout_s=seconds)
+
+    def spin_until(self, predicate: Callable[[], bool], *, timeout_s: float) -> bool:
+        """Spin the test node until ``predicate()`` holds or ``timeout_s`` passes."""
+        deadline = time.monotonic() + timeout_s
+        _ = self.node
+        assert self._executor is not None
+        while time.monotonic() < deadline:
+            if predicate():
+                return True
+            self._executor.spin_once(timeout_sec=0.01)
+        return predicate()
+
+    def close(self) -> None:
+        for node in self.nodes.values():
+            stop_process(node.process, timeout_s=5.0)
+        if self._executor is not None:
+            self._executor.shutdown()
+        if self._node is not None:
+            self._node.destroy_node()
+        if self._context is not None:
+            self._context.try_shutdown()
+
+
+@pytest.fixture
+def ros_graph(tmp_path: Path) -> Iterator[RosGraph]:
+    graph = RosGraph(tmp_path)
+    try:
+        yield graph
+    finally:
+        graph.close()
