@@ -20,7 +20,14 @@ if TYPE_CHECKING:
 
 __all__ = ['build_parser', 'entry_point', 'main']
 
-COMMAND_MODULES: tuple[str, ...] = ('courses', 'fis', 'run', 'closed_loop', 'score')
+COMMAND_MODULES: tuple[str, ...] = (
+    'courses',
+    'fis',
+    'run',
+    'closed_loop',
+    'score',
+    'sim',
+)
 """Modules of :mod:`hrbr_fuzzy_nav.commands`, in the order their commands are listed."""
 
 EXIT_OK = 0
