@@ -49,6 +49,8 @@ setup(
             'ros-jazzy-common-interfaces',
             'ros-jazzy-rmw-fastrtps-cpp',
         ],
+        # scikit-fuzzy 0.5.0 imports scipy and networkx but does not declare them.
+        'bench': ['scikit-fuzzy>=0.5', 'scipy>=1.10', 'networkx>=3.0'],
         'test': [
             'pytest>=8',
             'pytest-cov>=5',

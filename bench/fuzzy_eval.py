@@ -7,11 +7,13 @@ the reference and the largest |fast − reference| over random and corner inputs
 Targets (issue 2 §4): single ≤ 20 µs, batch ≤ 2 µs per vector, difference ≤ 1e-6 rad/s.
 
 Usage: ``.venv/bin/python bench/fuzzy_eval.py [--vectors 10000] [--check 2000] [--repeats 5]``
+``[--json]``
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import time
 from typing import TYPE_CHECKING
 
@@ -60,58 +62,93 @@ def _best_us(function: Callable[[], object], repeats: int, per: int) -> float:
     return best / per * 1e6
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Measure and print; return 0 if every target is met, 1 otherwise."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--vectors', type=int, default=10_000, help='batch size')
-    parser.add_argument('--check', type=int, default=2000, help='vectors checked vs reference')
-    parser.add_argument('--repeats', type=int, default=5, help='timing repeats (best kept)')
-    args = parser.parse_args(argv)
-
+def measure_fuzzy_eval(
+    *, vectors: int = 10_000, check: int = 2000, repeats: int = 5
+) -> dict[str, object]:
+    """Measure the reference and the compiled paths; return the result dict (µs per vector)."""
     system = load_shipped_controller()
     start = time.perf_counter()
     compiled = CompiledFis(system)
     compile_ms = (time.perf_counter() - start) * 1e3
 
-    check = _inputs(system, args.check, seed=1)
-    reference = np.array([evaluate_reference(system, x)[0] for x in check])
-    single = np.array([compiled.evaluate(x) for x in check])
-    batch_check = compiled.evaluate_batch(check)
+    check_inputs = _inputs(system, check, seed=1)
+    reference = np.array([evaluate_reference(system, x)[0] for x in check_inputs])
+    single = np.array([compiled.evaluate(x) for x in check_inputs])
+    batch_check = compiled.evaluate_batch(check_inputs)
     diff_single = float(np.max(np.abs(single - reference)))
     diff_batch = float(np.max(np.abs(batch_check - reference)))
 
-    rows = [[float(v) for v in x] for x in check[:1000]]
+    rows = [[float(v) for v in x] for x in check_inputs[:1000]]
+    n_ref = min(100, len(rows))
     reference_us = _best_us(
-        lambda: [evaluate_reference(system, x) for x in rows[:100]], args.repeats, 100
+        lambda: [evaluate_reference(system, x) for x in rows[:n_ref]], repeats, n_ref
     )
-    single_us = _best_us(lambda: [compiled.evaluate(x) for x in rows], args.repeats, len(rows))
-    batch = _inputs(system, args.vectors, seed=2)[: args.vectors]
-    batch_us = _best_us(lambda: compiled.evaluate_batch(batch), args.repeats, len(batch))
-
-    print(
-        f'system            {system.name}: {len(system.rules)} rules, {system.num_points} samples'
-    )
-    print(f'strategy          {compiled.strategy} (compiled in {compile_ms:.1f} ms)')
-    print(f'reference         {reference_us:10.2f} us / evaluation')
-    print(
-        f'compiled single   {single_us:10.2f} us / evaluation   '
-        f'x{reference_us / single_us:7.0f} vs reference   target <= {SINGLE_TARGET_US} us'
-    )
-    print(
-        f'compiled batch    {batch_us:10.3f} us / vector ({len(batch)} vectors)   '
-        f'x{reference_us / batch_us:7.0f} vs reference   target <= {BATCH_TARGET_US} us'
-    )
-    print(
-        f'max |fast - ref|  single {diff_single:.2e}, batch {diff_batch:.2e} rad/s over '
-        f'{len(check)} vectors   target <= {EXACT_TARGET_RADPS:g}'
-    )
+    single_us = _best_us(lambda: [compiled.evaluate(x) for x in rows], repeats, len(rows))
+    batch = _inputs(system, vectors, seed=2)[:vectors]
+    batch_us = _best_us(lambda: compiled.evaluate_batch(batch), repeats, len(batch))
     met = (
         single_us <= SINGLE_TARGET_US
         and batch_us <= BATCH_TARGET_US
         and max(diff_single, diff_batch) <= EXACT_TARGET_RADPS
     )
-    print('all targets met' if met else 'TARGET MISSED')
-    return 0 if met else 1
+    return {
+        'benchmark': 'fuzzy_eval',
+        'system': system.name,
+        'rules': len(system.rules),
+        'num_points': system.num_points,
+        'strategy': compiled.strategy,
+        'compile_ms': compile_ms,
+        'reference_us': reference_us,
+        'single_us': single_us,
+        'batch_us': batch_us,
+        'batch_vectors': len(batch),
+        'speedup_single': reference_us / single_us,
+        'speedup_batch': reference_us / batch_us,
+        'max_diff_single_radps': diff_single,
+        'max_diff_batch_radps': diff_batch,
+        'checked_vectors': len(check_inputs),
+        'targets': {
+            'single_us': {'target': SINGLE_TARGET_US, 'met': single_us <= SINGLE_TARGET_US},
+            'batch_us': {'target': BATCH_TARGET_US, 'met': batch_us <= BATCH_TARGET_US},
+            'max_diff_radps': {
+                'target': EXACT_TARGET_RADPS,
+                'met': max(diff_single, diff_batch) <= EXACT_TARGET_RADPS,
+            },
+        },
+        'met': met,
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Measure and print (``--json``: one JSON line); return 0 if every target is met, else 1."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--vectors', type=int, default=10_000, help='batch size')
+    parser.add_argument('--check', type=int, default=2000, help='vectors checked vs reference')
+    parser.add_argument('--repeats', type=int, default=5, help='timing repeats (best kept)')
+    parser.add_argument('--json', action='store_true', help='print one JSON line only')
+    args = parser.parse_args(argv)
+    r = measure_fuzzy_eval(vectors=args.vectors, check=args.check, repeats=args.repeats)
+    if args.json:
+        print(json.dumps(r))
+        return 0 if r['met'] else 1
+    print(f'system            {r["system"]}: {r["rules"]} rules, {r["num_points"]} samples')
+    print(f'strategy          {r["strategy"]} (compiled in {r["compile_ms"]:.1f} ms)')
+    print(f'reference         {r["reference_us"]:10.2f} us / evaluation')
+    print(
+        f'compiled single   {r["single_us"]:10.2f} us / evaluation   '
+        f'x{r["speedup_single"]:7.0f} vs reference   target <= {SINGLE_TARGET_US} us'
+    )
+    print(
+        f'compiled batch    {r["batch_us"]:10.3f} us / vector ({r["batch_vectors"]} vectors)   '
+        f'x{r["speedup_batch"]:7.0f} vs reference   target <= {BATCH_TARGET_US} us'
+    )
+    print(
+        f'max |fast - ref|  single {r["max_diff_single_radps"]:.2e}, batch '
+        f'{r["max_diff_batch_radps"]:.2e} rad/s over {r["checked_vectors"]} vectors   '
+        f'target <= {EXACT_TARGET_RADPS:g}'
+    )
+    print('all targets met' if r['met'] else 'TARGET MISSED')
+    return 0 if r['met'] else 1
 
 
 if __name__ == '__main__':

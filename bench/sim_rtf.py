@@ -5,13 +5,14 @@ given at 50 Hz as the tracker does) in the same run; the script prints each mode
 factor and their ratio. Target (issue 3 §3): the dynamic model at its default step at least 10x
 faster than real time.
 
-Usage: ``.venv/bin/python bench/sim_rtf.py [--sim-seconds 10] [--repeats 3]``
+Usage: ``.venv/bin/python bench/sim_rtf.py [--sim-seconds 10] [--repeats 3] [--json]``
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import math
 import os
 import time
@@ -45,32 +46,66 @@ def _best_of(model: VehicleModel, commands: list[tuple[float, float]], repeats: 
     return max(_real_time_factor(model, commands) for _ in range(repeats))
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Measure and print the real-time factors; return 0."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--sim-seconds', type=float, default=10.0)
-    parser.add_argument('--repeats', type=int, default=3)
-    args = parser.parse_args(argv)
-    if hasattr(os, 'sched_setaffinity'):
-        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
+def measure_real_time_factors(*, sim_seconds: float = 10.0, repeats: int = 3) -> dict[str, object]:
+    """Measure both models' real-time factors in this process; return the result dict.
+
+    Returns:
+        ``{'benchmark': 'sim_rtf', 'dynamic': {...}, 'kinematic': {...} | None, ...}``; the
+        kinematic entry is None when that model is not available.
+    """
     from sim_jackal.dynamic import DynamicJackal  # noqa: PLC0415
 
-    commands = _commands(args.sim_seconds)
+    commands = _commands(sim_seconds)
     dynamic = DynamicJackal()
-    rtf_dynamic = _best_of(dynamic, commands, args.repeats)
-    print(
-        f'dynamic   (dt {dynamic.params.dt_s * 1e3:.2f} ms, {dynamic.params.rim_points} rim '
-        f'points): real-time factor {rtf_dynamic:8.1f}  (target >= 10)'
-    )
+    rtf_dynamic = _best_of(dynamic, commands, repeats)
+    result: dict[str, object] = {
+        'benchmark': 'sim_rtf',
+        'sim_seconds': sim_seconds,
+        'dynamic': {
+            'real_time_factor': rtf_dynamic,
+            'dt_s': dynamic.params.dt_s,
+            'rim_points': dynamic.params.rim_points,
+        },
+        'kinematic': None,
+        'ratio_kinematic_to_dynamic': None,
+        'target': {'dynamic_rtf_at_least': 10.0, 'met': rtf_dynamic >= 10.0},
+    }
     try:
         kinematic_module = importlib.import_module('sim_jackal.kinematic')
     except ImportError:
+        return result
+    kinematic: VehicleModel = kinematic_module.KinematicJackal()
+    rtf_kinematic = _best_of(kinematic, commands, repeats)
+    result['kinematic'] = {'real_time_factor': rtf_kinematic}
+    result['ratio_kinematic_to_dynamic'] = rtf_kinematic / rtf_dynamic
+    return result
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Measure and print the real-time factors (``--json``: one JSON line); return 0."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--sim-seconds', type=float, default=10.0)
+    parser.add_argument('--repeats', type=int, default=3)
+    parser.add_argument('--json', action='store_true', help='print one JSON line only')
+    args = parser.parse_args(argv)
+    if hasattr(os, 'sched_setaffinity'):
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
+    result = measure_real_time_factors(sim_seconds=args.sim_seconds, repeats=args.repeats)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    dynamic = result['dynamic']
+    assert isinstance(dynamic, dict)  # noqa: S101
+    print(
+        f'dynamic   (dt {dynamic["dt_s"] * 1e3:.2f} ms, {dynamic["rim_points"]} rim '
+        f'points): real-time factor {dynamic["real_time_factor"]:8.1f}  (target >= 10)'
+    )
+    kinematic = result['kinematic']
+    if not isinstance(kinematic, dict):
         print('kinematic: sim_jackal.kinematic is not available; no ratio')
         return 0
-    kinematic: VehicleModel = kinematic_module.KinematicJackal()
-    rtf_kinematic = _best_of(kinematic, commands, args.repeats)
-    print(f'kinematic: real-time factor {rtf_kinematic:8.1f}')
-    print(f'ratio kinematic / dynamic: {rtf_kinematic / rtf_dynamic:.1f}')
+    print(f'kinematic: real-time factor {kinematic["real_time_factor"]:8.1f}')
+    print(f'ratio kinematic / dynamic: {result["ratio_kinematic_to_dynamic"]:.1f}')
     return 0
 
 
