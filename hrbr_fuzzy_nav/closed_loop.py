@@ -187,7 +187,7 @@ def run_closed_loop(
     max_angular_velocity: float = 4.0,
     lookahead_distance: float = 0.5,
     far_point_k: float = 0.95,
-    delay_s: float = 0.075,
+    delay_s: float | None = None,
     odom_rate_hz: float = 50.0,
     time_limit_s: float = 0.0,
     timeout_s: float = 1800.0,
@@ -209,7 +209,7 @@ def run_closed_loop(
         max_angular_velocity: ω limit [rad/s].
         lookahead_distance: pure pursuit lookahead [m].
         far_point_k: far point factor [1].
-        delay_s: the simulator's command delay [s].
+        delay_s: the simulator's command delay [s]; the vehicle config's if None.
         odom_rate_hz: odometry rate of the simulator [Hz].
         time_limit_s: the evaluator stops after this much odometry time; 0 = none [s].
         timeout_s: wall-clock limit of the whole run [s].
@@ -235,7 +235,7 @@ def run_closed_loop(
             'course': course,
             'lockstep': lockstep,
             'real_time_factor': real_time_factor,
-            'delay': delay_s,
+            'delay': -1.0 if delay_s is None else delay_s,
             'odom_rate': odom_rate_hz,
             'wait_for_subscribers': 2,
         },

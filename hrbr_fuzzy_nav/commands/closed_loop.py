@@ -39,7 +39,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='free-running at real-time factor R instead of lockstep',
     )
     parser.add_argument('--speed', type=float, default=2.0, help='linear velocity [m/s]')
-    parser.add_argument('--delay', type=float, default=0.075, help='command delay [s]')
+    parser.add_argument(
+        '--delay',
+        type=float,
+        default=None,
+        help='command delay [s] (default: the vehicle config, 0.075)',
+    )
     parser.add_argument(
         '--out',
         type=Path,

@@ -186,6 +186,8 @@ class ControllerNode(Node):
                 self.get_logger().warning(f'stopping the robot: {out.reason}')
             elif out.status is Status.COMPLETE:
                 self.get_logger().info('course complete: robot stopped')
+        if out.status is Status.WAITING:
+            return  # nothing was commanded yet: nothing to stop (a stop follows any change)
         if out.status is not Status.RUNNING and out.changed:
             self._send_stop()
             return

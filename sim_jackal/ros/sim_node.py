@@ -53,7 +53,14 @@ SIM_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
     SettingSpec(
         'dt', 0.0, 'internal physics step [s]; 0 = the model default', 0.0, 0.01, read_only=True
     ),
-    SettingSpec('delay', 0.075, 'command delay [s]', 0.0, 1.0, read_only=True),
+    SettingSpec(
+        'delay',
+        -1.0,
+        'command delay [s]; negative = the vehicle config (0.075 s)',
+        -1.0,
+        1.0,
+        read_only=True,
+    ),
     SettingSpec('vehicle_config', '', 'vehicle config YAML; empty = shipped', read_only=True),
     SettingSpec('course', '', 'start on this course (name or path); empty = initial_* pose'),
     SettingSpec('initial_x', 0.0, 'start x [m]', -1e6, 1e6),
@@ -94,7 +101,7 @@ class SimNode(Node):
         dt = float(values['dt'])
         self.vehicle = make_vehicle(
             str(values['model']),
-            delay_s=float(values['delay']),
+            delay_s=float(values['delay']) if float(values['delay']) >= 0.0 else None,
             dt_s=dt if dt > 0.0 else None,
             config_path=str(values['vehicle_config']) or None,
         )
@@ -202,7 +209,7 @@ class SimNode(Node):
         lockstep = bool(self.values['lockstep'])
         while rclpy.ok() and (
             self._odom_pub.get_subscription_count() < wanted
-            or (lockstep and self.count_publishers(self._cmd_sub.topic_name) < 1)
+            or (lockstep and self._cmd_sub.get_publisher_count() < 1)
         ):
             rclpy.spin_once(self, timeout_sec=0.01)
         settle = time.monotonic() + 0.5  # let the rest of the graph (evaluator ↔ controller) match

@@ -1,0 +1,175 @@
+"""Simulator, controller and evaluator as three processes over DDS (issue 4 §3)."""
+
+from __future__ import annotations
+
+import json
+import re
+import signal
+import time
+from typing import TYPE_CHECKING
+
+from geometry_msgs.msg import Twist
+import pytest
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from hrbr_fuzzy_nav.closed_loop import run_closed_loop
+from hrbr_fuzzy_nav.evaluation.replay import read_bag
+from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from test.integration.conftest import RosGraph
+
+pytestmark = pytest.mark.ros
+
+POSE_METRICS = (
+    'rmse_m',
+    'max_error_m',
+    'cct_s',
+    'rms_nearest_m',
+    'max_nearest_m',
+    'path_length_m',
+    'n_scored',
+)
+LATCHED = QoSProfile(
+    depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
+)
+
+
+@pytest.mark.parametrize(
+    ('course', 'law'), [('course1_figure8', 'hrbr_fuzzy'), ('step_3m', 'pure_pursuit')]
+)
+def test_lockstep_across_processes_equals_the_in_process_run(
+    tmp_path: Path, course: str, law: str
+) -> None:
+    result = run_closed_loop(
+        course=course,
+        law=law,
+        out_dir=tmp_path / 'run',
+        model='kinematic',
+        lockstep=True,
+        timeout_s=300.0,
+    )
+    local = execute_run(RunSpec(course_name=course, law=law, model='kinematic')).score.to_dict()
+    assert result.score['completed'] is True
+    assert result.exit_codes == {'hrbr_evaluator': 0, 'hrbr_controller': 0, 'jackal_sim': 0}
+    logs = {p.stem: p.read_text(encoding='utf-8') for p in (tmp_path / 'run').glob('*.log')}
+    assert 'lockstep: no command in time' not in logs['jackal_sim'], logs['jackal_sim']
+    assert 'stopping the robot' not in logs['hrbr_controller'], logs['hrbr_controller']
+    for key in POSE_METRICS:
+        assert result.score[key] == pytest.approx(local[key], rel=0.0, abs=1e-6), key
+    # Commands are logged by wall time and placed on the sim clock after the pose they answer.
+    assert result.score['completion_time_s'] == pytest.approx(local['completion_time_s'], abs=0.02)
+
+
+def test_a_real_time_run_scores_within_5_percent_of_the_in_process_run(tmp_path: Path) -> None:
+    result = run_closed_loop(
+        course='line_offset_1m',
+        law='hrbr_fuzzy',
+        out_dir=tmp_path / 'rt',
+        model='kinematic',
+        lockstep=False,
+        real_time_factor=1.0,
+        timeout_s=120.0,
+    )
+    local = execute_run(RunSpec(course_name='line_offset_1m', law='hrbr_fuzzy')).score.to_dict()
+    assert result.score['completed'] is True
+    for key in ('rmse_m', 'max_error_m', 'cct_s'):
+        assert result.score[key] == pytest.approx(local[key], rel=0.05), (
+            f'{key}: real time {result.score[key]:.4f} vs in-process {local[key]:.4f}'
+        )
+
+
+def _reported(log: str, pattern: str) -> int:
+    match = re.search(pattern, log)
+    assert match, f'{pattern!r} not in the log:\n{log}'
+    return int(match.group(1))
+
+
+def test_the_bag_holds_every_message_the_nodes_published(
+    ros_graph: RosGraph, tmp_path: Path
+) -> None:
+    bag = tmp_path / 'bag'
+    course = {'course': 'line_offset_1m'}
+    ros_graph.start(
+        'hrbr_evaluator',
+        {**course, 'bag_path': str(bag), 'law': 'hrbr_fuzzy', 'stop_on_complete': False},
+        ready='recording to',
+    )
+    ros_graph.start('hrbr_controller', {**course, 'law': 'hrbr_fuzzy'}, ready='law ')
+    statuses: list[str] = []
+    ros_graph.node.create_subscription(
+        String,
+        '/hrbr_controller/status',
+        lambda m: statuses.append(json.loads(m.data)['state']),  # type: ignore[attr-defined]
+        LATCHED,
+    )
+    ros_graph.start(
+        'jackal_sim',
+        {
+            **course,
+            'model': 'kinematic',
+            'lockstep': True,
+            'real_time_factor': 0.0,
+            'wait_for_subscribers': 2,
+        },
+    )
+    assert ros_graph.spin_until(lambda: 'complete' in statuses, timeout_s=120.0)
+    assert ros_graph.stop('jackal_sim') == 0
+    assert ros_graph.stop('hrbr_controller') == 0
+    time.sleep(0.5)
+    assert ros_graph.stop('hrbr_evaluator') == 0
+    sim_log = ros_graph.nodes['jackal_sim'].log_tail(5)
+    controller_log = ros_graph.nodes['hrbr_controller'].log_tail(5)
+    published_odom = _reported(sim_log, r'(\d+) odometry messages published')
+    published_cmd = _reported(controller_log, r'(\d+) commands published')
+    data = read_bag(bag)
+    assert data.complete
+    assert data.counts['/odometry/filtered'] == published_odom
+    assert data.counts['/cmd_vel'] == published_cmd
+    assert published_odom > 100
+
+
+def test_killing_the_simulator_stops_the_robot_and_keeps_the_bag(
+    ros_graph: RosGraph, tmp_path: Path
+) -> None:
+    bag = tmp_path / 'bag'
+    course = {'course': 'course2_c'}
+    ros_graph.start(
+        'hrbr_evaluator',
+        {**course, 'bag_path': str(bag), 'law': 'hrbr_fuzzy'},
+        ready='recording to',
+    )
+    ros_graph.start('hrbr_controller', {**course, 'law': 'hrbr_fuzzy'}, ready='law ')
+    commands: list[tuple[float, Twist]] = []
+    ros_graph.node.create_subscription(
+        Twist, 'cmd_vel', lambda m: commands.append((time.monotonic(), m)), 1000
+    )
+    sim = ros_graph.start(
+        'jackal_sim',
+        {**course, 'model': 'kinematic', 'real_time_factor': 1.0, 'wait_for_subscribers': 2},
+    )
+    assert ros_graph.spin_until(
+        lambda: sum(m.linear.x > 0.0 for _, m in commands) > 50, timeout_s=60.0
+    ), 'the robot never drove'
+    sim.process.send_signal(signal.SIGKILL)
+    killed = time.monotonic()
+    sim.process.wait(timeout=10)
+    assert ros_graph.spin_until(
+        lambda: any(t > killed and m.linear.x == 0.0 for t, m in commands), timeout_s=5.0
+    )
+    first_zero = min(t for t, m in commands if t > killed and m.linear.x == 0.0)
+    delay_s = first_zero - killed
+    # odom_timeout 0.5 s + one watchdog period 0.05 s (+ slack for a loaded machine).
+    assert delay_s < 0.5 + 0.05 + 0.1, f'zero command {delay_s:.3f} s after the kill'
+    ros_graph.spin_for(0.3)
+    assert all(m.linear.x == 0.0 for t, m in commands if t > first_zero)
+    assert ros_graph.stop('hrbr_evaluator') == 0
+    score = json.loads((bag / 'score.json').read_text(encoding='utf-8'))
+    assert score['completed'] is False
+    assert score['interrupted'] is True
+    data = read_bag(bag)
+    assert data.complete
+    assert data.counts['/odometry/filtered'] > 50
