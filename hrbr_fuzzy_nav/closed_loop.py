@@ -83,9 +83,14 @@ def _format_value(value: object) -> str:
     return str(value)
 
 
-def node_command(name: str, parameters: Mapping[str, object]) -> list[str]:
-    """Return the command line that starts node executable ``name`` with ``parameters``."""
-    command = [find_executable(name), '--ros-args']
+def node_command(
+    name: str, parameters: Mapping[str, object], ros_args: Sequence[str] = ()
+) -> list[str]:
+    """Return the command line that starts node executable ``name`` with ``parameters``.
+
+    ``ros_args`` go after ``--ros-args`` first (``-r __ns:=/robot``, ``--params-file F``).
+    """
+    command = [find_executable(name), '--ros-args', *ros_args]
     for key, value in parameters.items():
         command += ['-p', f'{key}:={_format_value(value)}']
     return command
@@ -107,12 +112,13 @@ class NodeProcess:
         *,
         env: Mapping[str, str],
         log_dir: Path,
+        ros_args: Sequence[str] = (),
     ) -> NodeProcess:
         """Start executable ``name`` with its output in ``log_dir/<name>.log``."""
         log_path = log_dir / f'{name}.log'
         with log_path.open('wb') as log:
             process = subprocess.Popen(  # noqa: S603 - our own executables, no shell
-                node_command(name, parameters),
+                node_command(name, parameters, ros_args),
                 env=dict(env),
                 stdout=log,
                 stderr=subprocess.STDOUT,

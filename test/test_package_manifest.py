@@ -52,3 +52,20 @@ def test_every_module_has_a_docstring_and_future_annotations() -> None:
             text = path.read_text(encoding='utf-8')
             assert text.startswith('"""'), f'{path}: module docstring must come first'
             assert 'from __future__ import annotations' in text, f'{path}: needs future import'
+
+
+def test_launch_file_starts_the_installed_executables() -> None:
+    import ast
+    import re
+
+    text = (ROOT / 'launch' / 'sim_closed_loop.launch.py').read_text(encoding='utf-8')
+    tree = ast.parse(text)
+    assert any(
+        isinstance(n, ast.FunctionDef) and n.name == 'generate_launch_description'
+        for n in tree.body
+    )
+    setup_text = (ROOT / 'setup.py').read_text(encoding='utf-8')
+    scripts = set(re.findall(r"'(\w+) = [\w.]+:entry_point'", setup_text))
+    executables = set(re.findall(r"executable='(\w+)'", text))
+    assert executables == {'jackal_sim', 'hrbr_controller', 'hrbr_evaluator'}
+    assert executables <= scripts

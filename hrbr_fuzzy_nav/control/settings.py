@@ -57,6 +57,18 @@ CONTROLLER_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
     ),
     SettingSpec('odom_timeout', 0.5, 'odometry older than this stops the robot [s]', 0.01, 10.0),
     SettingSpec('cmd_vel_stamped', False, 'publish geometry_msgs/TwistStamped', read_only=True),
+    SettingSpec(
+        'odom_topic',
+        'odometry/filtered',
+        'odometry topic (relative to the namespace)',
+        read_only=True,
+    ),
+    SettingSpec(
+        'cmd_topic',
+        'cmd_vel',
+        'velocity command topic (relative to the namespace)',
+        read_only=True,
+    ),
     SettingSpec('odom_frame_id', 'odom', 'frame of the course and the aim point'),
     SettingSpec('base_frame_id', 'base_link', 'frame id of stamped commands'),
 )
@@ -77,6 +89,8 @@ class ControllerSettings:
     control_rate: float = 0.0
     odom_timeout: float = 0.5
     cmd_vel_stamped: bool = False
+    odom_topic: str = 'odometry/filtered'
+    cmd_topic: str = 'cmd_vel'
     odom_frame_id: str = 'odom'
     base_frame_id: str = 'base_link'
 

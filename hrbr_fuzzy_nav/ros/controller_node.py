@@ -3,8 +3,8 @@
 Thin shell over :mod:`hrbr_fuzzy_nav.control.supervisor`: convert the message, ask the
 supervisor, publish. Topics (relative, so a namespace and remapping apply):
 
-* sub ``odometry/filtered`` (nav_msgs/Odometry)
-* pub ``cmd_vel`` (geometry_msgs/Twist, or TwistStamped with ``cmd_vel_stamped``)
+* sub ``odometry/filtered`` (nav_msgs/Odometry; parameter ``odom_topic``)
+* pub ``cmd_vel`` (geometry_msgs/Twist, or TwistStamped with ``cmd_vel_stamped``; ``cmd_topic``)
 * pub ``~/course`` (nav_msgs/Path, transient local), ``~/aim_point`` (geometry_msgs/PointStamped),
   ``~/errors`` (std_msgs/Float64MultiArray: dist_err_line, theta_far, theta_near,
   theta_lookahead, dist_err_target, segment, unsaturated ω), ``~/fired_rules``
@@ -82,13 +82,15 @@ class ControllerNode(Node):
         self._last_log_s: dict[str, float] = {}
 
         stamped = self.settings.cmd_vel_stamped
-        self._cmd_pub = self.create_publisher(TwistStamped if stamped else Twist, 'cmd_vel', 10)
+        self._cmd_pub = self.create_publisher(
+            TwistStamped if stamped else Twist, self.settings.cmd_topic, 10
+        )
         self._path_pub = self.create_publisher(Path, '~/course', LATCHED)
         self._status_pub = self.create_publisher(String, '~/status', LATCHED)
         self._aim_pub = self.create_publisher(PointStamped, '~/aim_point', 10)
         self._errors_pub = self.create_publisher(Float64MultiArray, '~/errors', 10)
         self._rules_pub = self.create_publisher(Int32MultiArray, '~/fired_rules', 10)
-        self.create_subscription(Odometry, 'odometry/filtered', self._on_odometry, 100)
+        self.create_subscription(Odometry, self.settings.odom_topic, self._on_odometry, 100)
         self._timer: Timer | None = None
         self._configure_timers()
         self.add_on_set_parameters_callback(self._validate_parameters)

@@ -42,8 +42,17 @@ class RosGraph:
         self._node: Node | None = None
         self._executor: SingleThreadedExecutor | None = None
 
-    def start(self, name: str, parameters: dict[str, object], *, ready: str = '') -> NodeProcess:
-        node = NodeProcess.start(name, parameters, env=self.env, log_dir=self.log_dir)
+    def start(
+        self,
+        name: str,
+        parameters: dict[str, object],
+        *,
+        ready: str = '',
+        ros_args: tuple[str, ...] = (),
+    ) -> NodeProcess:
+        node = NodeProcess.start(
+            name, parameters, env=self.env, log_dir=self.log_dir, ros_args=ros_args
+        )
         self.nodes[name] = node
         if ready:
             node.wait_for(ready, timeout_s=60.0)

@@ -8,13 +8,15 @@ import signal
 import time
 from typing import TYPE_CHECKING, Any
 
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
+
+from hrbr_fuzzy_nav.resources import config_dir
 
 if TYPE_CHECKING:
     from test.integration.conftest import RosGraph
@@ -194,3 +196,28 @@ def test_an_invalid_start_up_parameter_exits_2(ros_graph: RosGraph) -> None:
     assert node.process.wait(timeout=60) == 2
     assert 'error: course: ' in node.log_tail()
     assert 'Traceback' not in node.log_tail()
+
+
+def test_the_jackal_jazzy_parameter_file_drives_a_namespaced_robot(ros_graph: RosGraph) -> None:
+    ros_graph.start(
+        'hrbr_controller',
+        {},
+        ready=READY,
+        ros_args=(
+            '-r',
+            '__ns:=/j100_0000',
+            '--params-file',
+            str(config_dir() / 'jackal_jazzy.yaml'),
+        ),
+    )
+    node = ros_graph.node
+    odom = node.create_publisher(Odometry, '/j100_0000/platform/odom/filtered', 10)
+    got: list[TwistStamped] = []
+    node.create_subscription(TwistStamped, '/j100_0000/cmd_vel', got.append, 100)
+    assert ros_graph.spin_until(lambda: odom.get_subscription_count() > 0, timeout_s=20.0)
+    for k in range(5):
+        odom.publish(_odometry(k * 0.02, 0.04 * k, 0.0, 0.0))
+        ros_graph.spin_for(0.02)
+    assert ros_graph.spin_until(lambda: len(got) >= 5, timeout_s=5.0)
+    assert got[-1].header.frame_id == 'base_link'
+    assert got[-1].twist.linear.x == 2.0
