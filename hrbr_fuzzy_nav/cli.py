@@ -27,6 +27,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     'closed_loop',
     'score',
     'sim',
+    'compare',
     'bench',
 )
 """Modules of :mod:`hrbr_fuzzy_nav.commands`, in the order their commands are listed."""

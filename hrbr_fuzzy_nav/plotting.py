@@ -26,7 +26,17 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
 
-__all__ = ['PlotRun', 'plot_course', 'plot_runs']
+__all__ = [
+    'PlotRun',
+    'plot_angular_velocities',
+    'plot_comparison',
+    'plot_course',
+    'plot_runs',
+    'plot_sweep',
+]
+
+DEFAULT_DPI = 120
+"""Resolution of the figures [dots per inch] unless a function is given ``dpi``."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,13 +108,13 @@ def _draw_course(axes: Axes, course: Course) -> None:
     axes.grid(visible=True, alpha=0.3)
 
 
-def _save(figure: Figure, out_path: Path) -> Path:
+def _save(figure: Figure, out_path: Path, *, dpi: int = DEFAULT_DPI) -> Path:
     from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: PLC0415
 
     FigureCanvasAgg(figure)
     out_path = Path(out_path)
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(out_path, format='png', dpi=120)
+    figure.savefig(out_path, format='png', dpi=dpi)
     return out_path
 
 
@@ -157,3 +167,148 @@ def plot_runs(course: Course, runs: Sequence[PlotRun], out_path: Path, *, title:
     omega_axes.grid(visible=True, alpha=0.3)
     figure.suptitle(title or course.name)
     return _save(figure, out_path)
+
+
+def _draw_omega(axes: Axes, runs: Sequence[PlotRun], colors: Sequence[str | None]) -> None:
+    for run, color in zip(runs, colors, strict=True):
+        axes.plot(run.t_s, run.angular_vel, linewidth=1.0, color=color, label=run.label)
+    axes.set_xlabel('t [s]')
+    axes.set_ylabel('ω command [rad/s]')
+    axes.grid(visible=True, alpha=0.3)
+
+
+def plot_comparison(
+    course: Course,
+    runs: Sequence[PlotRun],
+    out_path: Path,
+    *,
+    zoom_center_m: tuple[float, float],
+    zoom_half_width_m: float = 1.0,
+    title: str = '',
+    dpi: int = DEFAULT_DPI,
+) -> Path:
+    """Draw runs over their course, a zoom on one turn, and their ω(t), to a PNG file.
+
+    The layout of the paper's Figs. 8, 10 and 12 (trajectories with a zoom on a representative
+    turn) with Figs. 9, 11 and 13 (the laws' angular velocity commands) below.
+
+    Args:
+        course: the course the runs drove.
+        runs: the runs, each with a label.
+        out_path: the PNG file to write (parent folders are created).
+        zoom_center_m: centre (x, y) of the zoom window [m].
+        zoom_half_width_m: half the side of the square zoom window [m], > 0.
+        title: figure title (default: the course name).
+        dpi: resolution [dots per inch].
+
+    Returns:
+        The path written.
+
+    Raises:
+        InputError: a non-positive or non-finite zoom half width.
+    """
+    if not (math.isfinite(zoom_half_width_m) and zoom_half_width_m > 0.0):
+        msg = f'zoom_half_width_m: must be a finite number > 0, got {zoom_half_width_m!r}'
+        raise InputError(msg)
+    from matplotlib.colors import to_hex  # noqa: PLC0415
+    from matplotlib.figure import Figure as FigureClass  # noqa: PLC0415 - heavy, only here
+    from matplotlib.patches import Rectangle  # noqa: PLC0415
+
+    figure = FigureClass(figsize=(10.0, 7.5), layout='constrained')
+    grid = figure.add_gridspec(2, 2, width_ratios=[1.6, 1.0], height_ratios=[2.2, 1.0])
+    path_axes = figure.add_subplot(grid[0, 0])
+    zoom_axes = figure.add_subplot(grid[0, 1])
+    omega_axes = figure.add_subplot(grid[1, :])
+    _draw_course(path_axes, course)
+    points = course.waypoints
+    zoom_axes.plot(points[:, 0], points[:, 1], 'k--', linewidth=1.0)
+    zoom_axes.plot(points[:, 0], points[:, 1], 'k.', markersize=5)
+    colors: list[str | None] = []
+    for run in runs:
+        (line,) = path_axes.plot(run.x_m, run.y_m, linewidth=1.2, label=run.label)
+        color = to_hex(line.get_color())
+        colors.append(color)
+        zoom_axes.plot(run.x_m, run.y_m, linewidth=1.4, color=color)
+    cx, cy = zoom_center_m
+    half = zoom_half_width_m
+    path_axes.add_patch(
+        Rectangle((cx - half, cy - half), 2 * half, 2 * half, fill=False, edgecolor='0.4')
+    )
+    zoom_axes.set_xlim(cx - half, cx + half)
+    zoom_axes.set_ylim(cy - half, cy + half)
+    zoom_axes.set_aspect('equal', adjustable='box')
+    zoom_axes.set_title('zoom', fontsize='small')
+    zoom_axes.set_xlabel('x [m]')
+    zoom_axes.grid(visible=True, alpha=0.3)
+    path_axes.legend(loc='best', fontsize='small')
+    _draw_omega(omega_axes, runs, colors)
+    figure.suptitle(title or course.name)
+    return _save(figure, out_path, dpi=dpi)
+
+
+def plot_sweep(
+    course: Course,
+    runs: Sequence[PlotRun],
+    out_path: Path,
+    *,
+    title: str = '',
+    with_angular_velocity: bool = False,
+    dpi: int = DEFAULT_DPI,
+) -> Path:
+    """Overlay the trajectories of a parameter sweep on one course (paper Figs. 4 and 6).
+
+    Args:
+        course: the course every run drove.
+        runs: one run per parameter value, labelled with it.
+        out_path: the PNG file to write (parent folders are created).
+        title: figure title (default: the course name).
+        with_angular_velocity: add a ω(t) panel below the trajectories.
+        dpi: resolution [dots per inch].
+
+    Returns:
+        The path written.
+    """
+    from matplotlib.colors import to_hex  # noqa: PLC0415
+    from matplotlib.figure import Figure as FigureClass  # noqa: PLC0415 - heavy, only here
+
+    if with_angular_velocity:
+        figure = FigureClass(figsize=(8.0, 7.0), layout='constrained')
+        path_axes, omega_axes = figure.subplots(2, 1, height_ratios=[1.6, 1.0])
+    else:
+        figure = FigureClass(figsize=(8.0, 4.5), layout='constrained')
+        path_axes, omega_axes = figure.add_subplot(), None
+    _draw_course(path_axes, course)
+    colors: list[str | None] = []
+    for run in runs:
+        (line,) = path_axes.plot(run.x_m, run.y_m, linewidth=1.2, label=run.label)
+        colors.append(to_hex(line.get_color()))
+    path_axes.legend(loc='best', fontsize='small')
+    if omega_axes is not None:
+        _draw_omega(omega_axes, runs, colors)
+    figure.suptitle(title or course.name)
+    return _save(figure, out_path, dpi=dpi)
+
+
+def plot_angular_velocities(
+    runs: Sequence[PlotRun], out_path: Path, *, title: str = '', dpi: int = DEFAULT_DPI
+) -> Path:
+    """Draw the ω(t) commands of several runs in one panel (paper Fig. 7).
+
+    Args:
+        runs: the runs, each with a label.
+        out_path: the PNG file to write (parent folders are created).
+        title: figure title.
+        dpi: resolution [dots per inch].
+
+    Returns:
+        The path written.
+    """
+    from matplotlib.figure import Figure as FigureClass  # noqa: PLC0415 - heavy, only here
+
+    figure = FigureClass(figsize=(8.0, 4.0), layout='constrained')
+    axes = figure.add_subplot()
+    _draw_omega(axes, runs, [None] * len(runs))
+    axes.legend(loc='best', fontsize='small')
+    if title:
+        figure.suptitle(title)
+    return _save(figure, out_path, dpi=dpi)
