@@ -6,6 +6,7 @@
 # (2150 samples; docs/simulator.md, "Calibration of the kinematic model").
 # RMS residual: v 0.1418 m/s, ω 0.4643 rad/s; with the uncalibrated defaults: v 0.1887 m/s, ω 0.5035 rad/s.
 kinematic:
+  use_wheel_saturation: false
   delay_s: 0.0762
   speed_time_constant_s: 0.1063
   turn_time_constant_s: 0.1072

@@ -1,10 +1,13 @@
 """Fit the kinematic Jackal to the dynamic one, or to a bag of a real robot (issue 3 §1).
 
-The kinematic model (:mod:`sim_jackal.kinematic`) has five free parameters: the command delay
-d, the time constants τ_v, τ_ω of its first-order speed and yaw-rate lags and the gains g_v,
-g_ω (the limits and the integration step are kept from the starting parameters). Calibrating
-means choosing them so that the kinematic model, given the same commands as the plant (the
-dynamic model or the robot), gives the same response.
+The kinematic model (:mod:`sim_jackal.kinematic`) has five free parameters in either of its
+modes (:func:`fitted_fields`): the command delay d, the time constants τ_v, τ_ω of its
+first-order speed and yaw-rate lags, the speed gain g_v, and what sets the turn: with the wheel
+front end (``use_wheel_saturation``, the default) the effective half track b that turns the
+clamped rim speeds into a yaw rate, in the pure unicycle the turn gain g_ω. The mode, the limits
+and the integration step are kept from the starting parameters. Calibrating means choosing the
+free ones so that the kinematic model, given the same commands as the plant (the dynamic model
+or the robot), gives the same response.
 
 Protocol (:data:`FULL_PROTOCOL`, 43 s at the 50 Hz odometry rate of PAPER.md §1): from rest,
 speed steps 0 → 1 → 2 → 0 m/s, then at v = 1 and at v = 2 m/s the yaw-rate steps
@@ -24,7 +27,7 @@ units) and N the number of samples. v_kin, ω_kin are the response of
 its equations. Minimiser: a scan of the delay over [0, 0.3] s in 10 ms steps (other parameters
 at their starting values) to start near the global minimum, then Levenberg–Marquardt with a
 central-difference Jacobian and the parameters clipped to their bounds (numpy only; five
-parameters and a smooth residual do not need scipy).
+parameters and a residual that is smooth away from the rim clamp's kink do not need scipy).
 
 From a bag (:func:`calibrate_from_bag`): the body speed and yaw rate are derived from the
 odometry poses by finite differences over each sample interval, v = (Δx cos θ̄ + Δy sin θ̄)/Δt,
@@ -53,6 +56,7 @@ if TYPE_CHECKING:
     from sim_jackal.model import FloatArray
 
 __all__ = [
+    'FIT_BOUNDS',
     'FIT_FIELDS',
     'FULL_PROTOCOL',
     'ODOMETRY_PERIOD_S',
@@ -66,6 +70,7 @@ __all__ = [
     'calibrate_dynamic',
     'calibrate_from_bag',
     'fit_kinematic',
+    'fitted_fields',
     'kinematic_config_text',
     'pose_rates',
     'protocol_schedule',
@@ -76,17 +81,20 @@ __all__ = [
 ODOMETRY_PERIOD_S = 0.02
 """Sampling and command period of the protocol [s]: the Jackal's 50 Hz odometry (PAPER.md §1)."""
 
-FIT_FIELDS: tuple[str, ...] = (
-    'delay_s',
-    'speed_time_constant_s',
-    'turn_time_constant_s',
-    'speed_gain',
-    'turn_gain',
-)
-"""The :class:`KinematicParams` fields that are fitted, in the order of the parameter vector."""
+FIT_BOUNDS: dict[str, tuple[float, float]] = {
+    'delay_s': (0.0, 0.5),
+    'speed_time_constant_s': (0.0, 2.0),
+    'turn_time_constant_s': (0.0, 2.0),
+    'speed_gain': (0.05, 5.0),
+    'turn_gain': (0.05, 5.0),
+    'effective_half_track_m': (0.02, 2.0),
+}
+"""Every :class:`KinematicParams` field a fit may adjust, with the box it is kept in."""
 
-_LOWER = np.array([0.0, 0.0, 0.0, 0.05, 0.05])
-_UPPER = np.array([0.5, 2.0, 2.0, 5.0, 5.0])
+FIT_FIELDS: tuple[str, ...] = tuple(FIT_BOUNDS)
+"""The fields a fit may adjust (both modes); :func:`fitted_fields` gives one mode's five."""
+_UNUSED_IN_WHEEL_MODE = 'turn_gain'
+_UNUSED_IN_UNICYCLE_MODE = 'effective_half_track_m'
 _FD_STEP = 1e-6
 _DELAY_SCAN_S = np.arange(0.0, 0.3001, 0.01)
 _MIN_SAMPLES = 10
@@ -240,6 +248,23 @@ class CalibrationResult:
             'n_samples': self.n_samples,
             'iterations': self.iterations,
         }
+
+
+def fitted_fields(params: KinematicParams) -> tuple[str, ...]:
+    """Return the fields fitted for the mode of ``params``, in parameter-vector order.
+
+    With ``use_wheel_saturation`` the turn is set by ``effective_half_track_m`` and
+    ``turn_gain`` stays 1; in the unicycle it is the other way round (fitting both would fit
+    one ratio twice).
+
+    Args:
+        params: the starting parameters (their mode is kept).
+
+    Returns:
+        Five of :data:`FIT_FIELDS`.
+    """
+    unused = _UNUSED_IN_WHEEL_MODE if params.use_wheel_saturation else _UNUSED_IN_UNICYCLE_MODE
+    return tuple(name for name in FIT_FIELDS if name != unused)
 
 
 def _wrap(angle_rad: FloatArray) -> FloatArray:
@@ -419,9 +444,16 @@ def _rms(values: FloatArray) -> float:
 
 
 def _minimise(
-    residual: Callable[[FloatArray], FloatArray], start: FloatArray, max_iterations: int
+    residual: Callable[[FloatArray], FloatArray],
+    start: FloatArray,
+    max_iterations: int,
+    *,
+    lower: FloatArray,
+    upper: FloatArray,
 ) -> tuple[FloatArray, int]:
-    """Minimise ‖residual‖² within the bounds: delay scan, then Levenberg–Marquardt.
+    """Minimise ‖residual‖² within [lower, upper]: delay scan, then Levenberg–Marquardt.
+
+    The delay is the first entry of the parameter vector.
 
     Returns:
         The best parameter vector and the number of Levenberg–Marquardt iterations.
@@ -445,15 +477,15 @@ def _minimise(
             # Central differences, one-sided at a bound: a one-sided difference taken at a kink
             # (a gain whose target sits exactly on a limit) would see a zero slope and stick.
             up, down = vector.copy(), vector.copy()
-            up[col] = min(vector[col] + _FD_STEP, _UPPER[col])
-            down[col] = max(vector[col] - _FD_STEP, _LOWER[col])
+            up[col] = min(vector[col] + _FD_STEP, upper[col])
+            down[col] = max(vector[col] - _FD_STEP, lower[col])
             jac[:, col] = (residual(up) - residual(down)) / (up[col] - down[col])
         normal = jac.T @ jac
         gradient = jac.T @ r
         improved = False
         while damping < 1e10:
             lhs = normal + damping * np.diag(np.maximum(np.diag(normal), 1e-12))
-            trial = np.clip(vector - np.linalg.solve(lhs, gradient), _LOWER, _UPPER)
+            trial = np.clip(vector - np.linalg.solve(lhs, gradient), lower, upper)
             trial_r = residual(trial)
             trial_cost = float(trial_r @ trial_r)
             if trial_cost < cost:
@@ -481,15 +513,17 @@ def fit_kinematic(
     source: str = 'plant',
     max_iterations: int = 60,
 ) -> CalibrationResult:
-    """Fit delay, time constants and gains of the kinematic model to a plant's response.
+    """Fit delay, time constants, speed gain and turn of the kinematic model to a response.
+
+    The fitted fields are :func:`fitted_fields` of ``initial`` (its mode is kept).
 
     Args:
         schedule: the commands the plant was given.
         sample_t_s: the times the plant's state was sampled [s] (for ``from_poses`` the pose
             times; ``plant`` then holds their :func:`pose_rates`).
         plant: the plant's response to fit.
-        initial: the starting parameters (also the limits and ``dt_s`` kept); the defaults if
-            None.
+        initial: the starting parameters (also the mode, the limits and ``dt_s`` kept); the
+            defaults if None.
         from_poses: compare pose-differenced rates (bags) instead of sampled velocities.
         source: a description for the result.
         max_iterations: Levenberg–Marquardt iteration limit.
@@ -518,9 +552,13 @@ def fit_kinematic(
         msg = f'{source}: the plant never moved; nothing to fit'
         raise SimConfigError(msg)
     norm = 1.0 / math.sqrt(n)
+    names = fitted_fields(initial)
+    lower = np.array([FIT_BOUNDS[name][0] for name in names])
+    upper = np.array([FIT_BOUNDS[name][1] for name in names])
 
     def to_params(vector: FloatArray) -> KinematicParams:
-        return replace(initial, **dict(zip(FIT_FIELDS, (float(x) for x in vector), strict=True)))
+        values = dict(zip(names, (float(x) for x in vector), strict=True))
+        return replace(initial, **values)  # type: ignore[arg-type]  # numeric fields only
 
     def residual(vector: FloatArray) -> FloatArray:
         model = _model_response(to_params(vector), schedule, sample_t_s, from_poses=from_poses)
@@ -531,8 +569,10 @@ def fit_kinematic(
             )
         )
 
-    start = np.array([getattr(initial, name) for name in FIT_FIELDS], dtype=np.float64)
-    vector, iterations = _minimise(residual, np.clip(start, _LOWER, _UPPER), max_iterations)
+    start = np.array([getattr(initial, name) for name in names], dtype=np.float64)
+    vector, iterations = _minimise(
+        residual, np.clip(start, lower, upper), max_iterations, lower=lower, upper=upper
+    )
     fitted_params = to_params(vector)
     fitted = _model_response(fitted_params, schedule, sample_t_s, from_poses=from_poses)
     initial_response = _model_response(initial, schedule, sample_t_s, from_poses=from_poses)
@@ -634,7 +674,8 @@ def calibrate_from_bag(
 
 
 _CONFIG_HEADER = (
-    '# Kinematic Jackal (sim_jackal/kinematic.py): a unicycle behind the command delay with\n'
+    '# Kinematic Jackal (sim_jackal/kinematic.py): a unicycle behind the command delay, the\n'
+    "# dynamic model's wheel mapping with its 2.2 m/s rim clamp (use_wheel_saturation), and\n"
     '# first-order lags on v and ω. `hrbr-nav sim calibrate` rewrites these from the dynamic'
     ' model\n'
     '# or from a bag of the real robot.\n'
@@ -666,7 +707,12 @@ def kinematic_config_text(result: CalibrationResult) -> str:
         'kinematic:',
     ]
     for item in fields(result.params):
-        value = float(getattr(result.params, item.name))
-        text = f'{value:.4f}' if item.name in FIT_FIELDS else repr(value)
+        raw = getattr(result.params, item.name)
+        if isinstance(raw, bool):
+            text = 'true' if raw else 'false'
+        elif item.name in FIT_FIELDS:
+            text = f'{float(raw):.4f}'
+        else:
+            text = repr(float(raw))
         lines.append(f'  {item.name}: {text}')
     return '\n'.join(lines) + '\n'

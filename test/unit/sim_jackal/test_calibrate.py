@@ -19,6 +19,7 @@ from sim_jackal.calibrate import (
     calibrate_dynamic,
     calibrate_from_bag,
     fit_kinematic,
+    fitted_fields,
     kinematic_config_text,
     pose_rates,
     protocol_schedule,
@@ -38,18 +39,42 @@ TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 ODOMETRY = 'nav_msgs/msg/Odometry'
 TWIST = 'geometry_msgs/msg/Twist'
 
-# A plant with parameters far from the defaults (0.075, 0.1, 0.1, 1, 1).
+# A plant with parameters far from the defaults (0.075, 0.1, 0.1, 1, 0.275 m): wheel mode.
 KNOWN = KinematicParams(
+    delay_s=0.11,
+    speed_time_constant_s=0.17,
+    turn_time_constant_s=0.06,
+    speed_gain=0.93,
+    effective_half_track_m=0.22,
+)
+# The same for the pure unicycle (use_wheel_saturation false), whose turn is a gain.
+KNOWN_UNICYCLE = KinematicParams(
+    use_wheel_saturation=False,
     delay_s=0.11,
     speed_time_constant_s=0.17,
     turn_time_constant_s=0.06,
     speed_gain=0.93,
     turn_gain=1.12,
 )
+# QUICK_PROTOCOL stays below the rim clamp; this one drives the outer wheel into it:
+# at (2, ±4) the outer rim target is 0.9782·2 + 0.275·4 = 3.0564 m/s > 2.2 m/s.
+SATURATING = (
+    *QUICK_PROTOCOL[:-1],
+    StepCommand(2.0, 4.0, 2.0),
+    StepCommand(2.0, -1.5, 1.0),
+    StepCommand(0.0, 0.0, 0.6),
+)
 
 
 def _values(params: KinematicParams) -> list[float]:
-    return [getattr(params, name) for name in FIT_FIELDS]
+    return [getattr(params, name) for name in fitted_fields(params)]
+
+
+def test_fitted_fields_depend_on_the_mode() -> None:
+    common = ('delay_s', 'speed_time_constant_s', 'turn_time_constant_s', 'speed_gain')
+    assert fitted_fields(KinematicParams()) == (*common, 'effective_half_track_m')
+    assert fitted_fields(KinematicParams(use_wheel_saturation=False)) == (*common, 'turn_gain')
+    assert set(FIT_FIELDS) == {*common, 'turn_gain', 'effective_half_track_m'}
 
 
 def test_protocol_schedule_gives_one_command_per_period() -> None:
@@ -92,16 +117,42 @@ def test_pose_rates_of_a_circle() -> None:
     np.testing.assert_allclose(rates.omega_radps, 0.5, rtol=1e-9)
 
 
-def test_fit_recovers_known_kinematic_parameters() -> None:
+@pytest.mark.parametrize('protocol', [QUICK_PROTOCOL, SATURATING], ids=['quick', 'saturating'])
+def test_fit_recovers_known_kinematic_parameters(protocol: tuple[StepCommand, ...]) -> None:
     # Identity check: the plant is itself a kinematic model, so the fit must find its
-    # parameters and a zero residual, starting from the defaults.
-    schedule, recording = record_protocol(KinematicJackal(params=KNOWN), QUICK_PROTOCOL)
+    # parameters (the effective half track included) and a zero residual, from the defaults.
+    schedule, recording = record_protocol(KinematicJackal(params=KNOWN), protocol)
     result = fit_kinematic(schedule, recording.t_s, recording.response())
     np.testing.assert_allclose(_values(result.params), _values(KNOWN), rtol=1e-6, atol=1e-7)
+    assert result.params.effective_half_track_m == pytest.approx(0.22, rel=1e-6)
+    assert result.params.turn_gain == 1.0  # not fitted in this mode
     assert result.rms_v_mps < 1e-9
     assert result.rms_omega_radps < 1e-9
     assert result.initial_rms_v_mps > 0.05  # the defaults are visibly wrong for this plant
     assert result.initial_params == KinematicParams()
+
+
+def test_saturating_protocol_reaches_the_rim_clamp() -> None:
+    # The plant's steady state at (2, 4) is the hand-worked clamped one (test_kinematic.py):
+    # v* = 0.93 · 1.5282 = 1.42123 m/s, ω* = 1.3436 / (2 · 0.22) = 3.05364 rad/s, so the fit
+    # above really had a saturated wheel in its data. The step lasts 11 τ_v after the delay:
+    # e^(−11) ≈ 2e-5 of the gap is left.
+    schedule, recording = record_protocol(KinematicJackal(params=KNOWN), SATURATING)
+    at_end_of_step = np.flatnonzero(schedule.angular_vel == 4.0)[-1]
+    assert recording.v_mps[at_end_of_step] == pytest.approx(0.93 * 1.5282, abs=1e-4)
+    assert recording.omega_radps[at_end_of_step] == pytest.approx(1.3436 / 0.44, abs=1e-4)
+
+
+def test_fit_recovers_known_unicycle_parameters() -> None:
+    # The flag off: the old five parameters, the turn gain among them, are recovered.
+    schedule, recording = record_protocol(KinematicJackal(params=KNOWN_UNICYCLE), QUICK_PROTOCOL)
+    initial = KinematicParams(use_wheel_saturation=False)
+    result = fit_kinematic(schedule, recording.t_s, recording.response(), initial=initial)
+    np.testing.assert_allclose(
+        _values(result.params), _values(KNOWN_UNICYCLE), rtol=1e-6, atol=1e-7
+    )
+    assert result.params.use_wheel_saturation is False
+    assert result.params.effective_half_track_m == KinematicParams().effective_half_track_m
 
 
 def test_fit_from_poses_recovers_known_parameters() -> None:
@@ -225,11 +276,14 @@ def test_bag_fit_agrees_with_direct_fit_on_the_dynamic_model(
     # velocities vs pose differences over 20 ms, which average the dynamic model's
     # 25-50 Hz wheel-loop ripple differently). Agreement is asked to a level below what
     # matters in closed loop: delay within 2 ms (a tenth of the odometry period, the
-    # tolerance of the delay validation test), gains within 1 % (2 cm/s at 2 m/s), time
-    # constants within 10 ms (a tenth of their size).
+    # tolerance of the delay validation test), speed gain and effective half track (the turn
+    # gain of this mode) within 1 % (2 cm/s at 2 m/s), time constants within 10 ms (a tenth of
+    # their size).
     assert from_bag.params.delay_s == pytest.approx(direct.params.delay_s, abs=0.002)
     assert from_bag.params.speed_gain == pytest.approx(direct.params.speed_gain, rel=0.01)
-    assert from_bag.params.turn_gain == pytest.approx(direct.params.turn_gain, rel=0.01)
+    assert from_bag.params.effective_half_track_m == pytest.approx(
+        direct.params.effective_half_track_m, rel=0.01
+    )
     for name in ('speed_time_constant_s', 'turn_time_constant_s'):
         assert getattr(from_bag.params, name) == pytest.approx(
             getattr(direct.params, name), abs=0.01
@@ -259,8 +313,26 @@ def test_config_text_loads_back_through_make_vehicle(tmp_path: Path) -> None:
     assert isinstance(vehicle, KinematicJackal)
     np.testing.assert_allclose(_values(vehicle.params), _values(KNOWN), atol=5e-5)
     assert vehicle.params.dt_s == KinematicParams().dt_s
+    assert vehicle.params.use_wheel_saturation is True
     assert text.startswith('# Kinematic Jackal (sim_jackal/kinematic.py)')
     assert 'against the test plant' in text
+    assert '  use_wheel_saturation: true\n' in text
+
+
+def test_config_text_of_a_unicycle_fit_loads_back(tmp_path: Path) -> None:
+    schedule, recording = record_protocol(KinematicJackal(params=KNOWN_UNICYCLE), QUICK_PROTOCOL)
+    result = fit_kinematic(
+        schedule,
+        recording.t_s,
+        recording.response(),
+        initial=KinematicParams(use_wheel_saturation=False),
+    )
+    path = tmp_path / 'kinematic.yaml'
+    path.write_text(kinematic_config_text(result), encoding='utf-8')
+    vehicle = make_vehicle('kinematic', config_path=path)
+    assert isinstance(vehicle, KinematicJackal)
+    assert vehicle.params.use_wheel_saturation is False
+    np.testing.assert_allclose(_values(vehicle.params), _values(KNOWN_UNICYCLE), atol=5e-5)
 
 
 def test_cli_calibrate_from_bag_writes_config_and_refuses_overwrite(

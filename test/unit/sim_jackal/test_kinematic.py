@@ -1,4 +1,9 @@
-"""Tests of the kinematic Jackal against closed-form solutions of its equations."""
+"""Tests of the kinematic Jackal against closed-form solutions of its equations.
+
+``UNICYCLE`` (``use_wheel_saturation=False``) is the pure unicycle of the first version; the
+default is the wheel front end (rim mapping of PAPER.md §5 with its 2.2 m/s clamp), whose
+targets are worked by hand below from g = 0.9782, c = 0.275 m.
+"""
 
 from __future__ import annotations
 
@@ -10,9 +15,13 @@ import pytest
 
 from sim_jackal.errors import SimConfigError
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
+from sim_jackal.params import JackalParams
 
 if TYPE_CHECKING:
     from sim_jackal.base import VehicleModel, VehicleState
+
+UNICYCLE = {'use_wheel_saturation': False}
+INSTANT = {'delay_s': 0.0, 'speed_time_constant_s': 0.0, 'turn_time_constant_s': 0.0}
 
 
 def _drive(
@@ -36,7 +45,7 @@ def test_straight_line_follows_first_order_lag(dt_s: float) -> None:
     #   v(t) = 1.5 (1 − e^(−u/τ)),  x(t) = 1.5 (u − τ (1 − e^(−u/τ))),  y = 0.
     # Exact integration: the result does not depend on dt_s.
     tau = 0.1
-    model = KinematicJackal(dt_s=dt_s, speed_time_constant_s=tau)
+    model = KinematicJackal(use_wheel_saturation=False, dt_s=dt_s, speed_time_constant_s=tau)
     states = _drive(model, [(1.5, 0.0)] * 100, 0.01)
     for state in states:
         u = max(0.0, state.t_s - 0.075)
@@ -50,7 +59,9 @@ def test_straight_line_follows_first_order_lag(dt_s: float) -> None:
 
 
 def test_speed_gain_scales_the_target() -> None:
-    model = KinematicJackal(speed_gain=0.9, delay_s=0.0, speed_time_constant_s=0.0)
+    model = KinematicJackal(
+        use_wheel_saturation=False, speed_gain=0.9, delay_s=0.0, speed_time_constant_s=0.0
+    )
     state = _drive(model, [(1.0, 0.0)] * 10, 0.1)[-1]
     # No lag, no delay: v = 0.9·1.0 m/s at once; x = 0.9 m/s · 1 s.
     assert state.v_mps == pytest.approx(0.9)
@@ -61,7 +72,7 @@ def test_speed_gain_scales_the_target() -> None:
 def test_steady_turn_is_circle_of_radius_v_over_omega(v: float, w: float) -> None:
     # No lags, no delay: from (0, 0) heading +x the robot moves on the circle of centre
     # (0, v/ω), radius |v/ω|: x = R sin(ωt), y = R (1 − cos(ωt)) with R = v/ω.
-    model = KinematicJackal(delay_s=0.0, speed_time_constant_s=0.0, turn_time_constant_s=0.0)
+    model = KinematicJackal(**UNICYCLE, **INSTANT)  # type: ignore[arg-type]
     radius = v / w
     for state in _drive(model, [(v, w)] * 200, 0.01):
         t = state.t_s
@@ -71,8 +82,10 @@ def test_steady_turn_is_circle_of_radius_v_over_omega(v: float, w: float) -> Non
 
 
 def test_steady_turn_with_lags_settles_on_circle() -> None:
-    # With the default lags and delay, after the transient the points lie on one circle of
-    # radius v/ω = 1.2/0.8 = 1.5 m (centre found from the points, independent of the model).
+    # With the default lags, delay and wheel front end, after the transient the points lie on
+    # one circle (centre found from the points, independent of the model). (1.2, 0.8) does not
+    # saturate: v_l = 0.9782·1.2 − 0.275·0.8 = 0.95384, v_r = 1.39384, so v* = 1.17384 m/s and
+    # ω* = 0.44 / (2·0.275) = 0.8 rad/s: radius 1.17384 / 0.8 = 1.4673 m.
     model = KinematicJackal()
     states = _drive(model, [(1.2, 0.8)] * 400, 0.02)[200:]  # t in [4, 8] s, well after 5 τ
     pts = np.array([(s.x_m, s.y_m) for s in states])
@@ -80,9 +93,9 @@ def test_steady_turn_with_lags_settles_on_circle() -> None:
     lhs = np.column_stack((2 * pts[:, 0], 2 * pts[:, 1], np.ones(len(pts))))
     (a, b, c), *_ = np.linalg.lstsq(lhs, (pts**2).sum(axis=1), rcond=None)
     radius = math.sqrt(c + a * a + b * b)
-    assert radius == pytest.approx(1.5, abs=1e-6)
+    assert radius == pytest.approx(1.4673, abs=1e-6)
     assert np.hypot(pts[:, 0] - a, pts[:, 1] - b) == pytest.approx(
-        np.full(len(pts), 1.5), abs=1e-6
+        np.full(len(pts), 1.4673), abs=1e-6
     )
 
 
@@ -108,7 +121,7 @@ def test_delay_not_a_multiple_of_the_step_is_still_exact() -> None:
     # Delay 0.0755 s with an internal step of 1 ms: the step is split at the release, so
     # v(t) = 1 − e^(−(t − 0.0755)/τ) exactly, sampled at 1 ms boundaries.
     tau = 0.1
-    model = KinematicJackal(delay_s=0.0755, speed_time_constant_s=tau)
+    model = KinematicJackal(use_wheel_saturation=False, delay_s=0.0755, speed_time_constant_s=tau)
     model.reset(x_m=0.0, y_m=0.0, yaw_rad=0.0)
     model.step(1.0, 0.0, 0.075)
     assert model.state.v_mps == 0.0
@@ -118,7 +131,7 @@ def test_delay_not_a_multiple_of_the_step_is_still_exact() -> None:
 
 
 def test_command_waits_for_the_delay() -> None:
-    model = KinematicJackal()
+    model = KinematicJackal(use_wheel_saturation=False)
     model.reset(x_m=0.0, y_m=0.0, yaw_rad=0.0)
     assert model.step(2.0, 1.0, 0.075).v_mps == 0.0  # released exactly at the end
     state = model.step(0.0, 0.0, 0.001)
@@ -131,12 +144,12 @@ def test_command_waits_for_the_delay() -> None:
     [((5.0, -10.0), (2.0, -4.0)), ((-3.0, 9.0), (-2.0, 4.0)), ((1.5, 0.5), (1.5, 0.5))],
 )
 def test_limits_clamp(command: tuple[float, float], expected: tuple[float, float]) -> None:
-    state = _drive(KinematicJackal(), [command] * 100, 0.05)[-1]  # 5 s ≫ τ
+    state = _drive(KinematicJackal(use_wheel_saturation=False), [command] * 100, 0.05)[-1]
     assert (state.v_mps, state.omega_radps) == pytest.approx(expected, abs=1e-9)
 
 
 def test_limits_apply_after_the_gains() -> None:
-    model = KinematicJackal(speed_gain=2.0, turn_gain=3.0)
+    model = KinematicJackal(use_wheel_saturation=False, speed_gain=2.0, turn_gain=3.0)
     state = _drive(model, [(1.5, 1.0)] * 100, 0.05)[-1]
     # 2·1.5 = 3 → 2 m/s; 3·1.0 = 3 rad/s (under 4).
     assert (state.v_mps, state.omega_radps) == pytest.approx((2.0, 3.0), abs=1e-9)
@@ -161,11 +174,12 @@ def test_reset_restores_rest_and_clears_delay_line() -> None:
     assert (after.x_m, after.y_m, after.v_mps, after.omega_radps) == (3.0, -1.0, 0.0, 0.0)
 
 
-def test_deterministic() -> None:
+@pytest.mark.parametrize('use_wheel_saturation', [True, False])
+def test_deterministic(*, use_wheel_saturation: bool) -> None:
     rng = np.random.default_rng(3)
     commands = [(float(v), float(w)) for v, w in rng.uniform((-2, -4), (2, 4), size=(300, 2))]
-    first = _drive(KinematicJackal(), commands, 0.0173)
-    second = _drive(KinematicJackal(), commands, 0.0173)
+    first = _drive(KinematicJackal(use_wheel_saturation=use_wheel_saturation), commands, 0.0173)
+    second = _drive(KinematicJackal(use_wheel_saturation=use_wheel_saturation), commands, 0.0173)
     assert first == second
 
 
@@ -204,15 +218,20 @@ def test_yaw_reported_wrapped() -> None:
         ('turn_gain', math.inf),
         ('max_linear_vel_mps', -2.0),
         ('max_angular_vel_radps', 0.0),
+        ('effective_half_track_m', 0.0),
+        ('effective_half_track_m', -0.2),
+        ('effective_half_track_m', math.nan),
+        ('use_wheel_saturation', 1),
+        ('use_wheel_saturation', 'yes'),
         ('dt_s', 0.0),
         ('dt_s', 0.5),
     ],
 )
-def test_invalid_parameter_raises_naming_it(name: str, value: float) -> None:
+def test_invalid_parameter_raises_naming_it(name: str, value: object) -> None:
     with pytest.raises(SimConfigError, match=name):
         KinematicJackal(**{name: value})  # type: ignore[arg-type]
     with pytest.raises(SimConfigError, match=name):
-        KinematicParams(**{name: value})
+        KinematicParams(**{name: value})  # type: ignore[arg-type]
 
 
 def test_params_and_keywords_are_exclusive() -> None:
@@ -224,7 +243,8 @@ def test_params_object_is_used() -> None:
     params = KinematicParams(delay_s=0.0, speed_time_constant_s=0.0)
     model = KinematicJackal(params=params)
     assert model.params is params
-    assert _drive(model, [(1.0, 0.0)], 0.5)[-1].x_m == pytest.approx(0.5)
+    # Wheel mode: both rims at 0.9782·1.0 m/s, so 0.9782 m/s for 0.5 s.
+    assert _drive(model, [(1.0, 0.0)], 0.5)[-1].x_m == pytest.approx(0.4891)
 
 
 @pytest.mark.parametrize(
@@ -269,5 +289,138 @@ def test_from_mapping_unknown_key_names_file_and_key() -> None:
     ],
 )
 def test_from_mapping_bad_value_names_file_and_key(data: dict[str, object], match: str) -> None:
+    with pytest.raises(SimConfigError, match=match):
+        KinematicParams.from_mapping(data, source='k.yaml')
+
+
+# --- The wheel front end (use_wheel_saturation, the default) ---------------------------------
+#
+# Hand-worked rim targets, g = 0.9782, c = 0.275 m, clamp 2.2 m/s (PAPER.md §5):
+#   v = 2, ω = +4: v_l = 1.9564 − 1.1 = 0.8564, v_r = 1.9564 + 1.1 = 3.0564 → 2.2 (right clamps)
+#       v* = (0.8564 + 2.2)/2 = 1.5282;  ω* = (2.2 − 0.8564)/(2 b) = 1.3436/(2 b)
+#   v = 2, ω = −4: the mirror image, the left wheel clamps: v* = 1.5282, ω* = −1.3436/(2 b)
+#   v = −2, ω = +4: v_l = −3.0564 → −2.2 (left clamps), v_r = −0.8564:
+#       v* = −1.5282, ω* = +1.3436/(2 b)
+#   v = 1, ω = 2: v_l = 0.4282, v_r = 1.5282 (no clamp): v* = 0.9782, ω* = 1.1/(2 b)
+#   v = 0, ω = 4: v_l = −1.1, v_r = 1.1: v* = 0, ω* = 2.2/(2 b)
+
+
+@pytest.mark.parametrize(
+    ('command', 'half_track_m', 'expected'),
+    [
+        ((2.0, 4.0), 0.275, (1.5282, 1.3436 / 0.55)),  # ω* = 2.44291 instead of 4
+        ((2.0, 4.0), 0.25, (1.5282, 1.3436 / 0.5)),  # ω* = 2.6872
+        ((2.0, -4.0), 0.25, (1.5282, -1.3436 / 0.5)),
+        ((-2.0, 4.0), 0.25, (-1.5282, 1.3436 / 0.5)),
+        ((1.0, 2.0), 0.25, (0.9782, 1.1 / 0.5)),  # below the clamp ω* = (c / b) ω = 2.2
+        ((0.0, 4.0), 0.25, (0.0, 2.2 / 0.5)),  # may exceed ±4: the rims bound it, not the box
+    ],
+)
+def test_wheel_front_end_hand_worked_targets(
+    command: tuple[float, float], half_track_m: float, expected: tuple[float, float]
+) -> None:
+    model = KinematicJackal(effective_half_track_m=half_track_m, **INSTANT)  # type: ignore[arg-type]
+    state = _drive(model, [command] * 5, 0.02)[-1]
+    assert (state.v_mps, state.omega_radps) == pytest.approx(expected, abs=1e-12)
+
+
+def test_wheel_front_end_speed_gain_scales_v_only() -> None:
+    model = KinematicJackal(speed_gain=0.9, effective_half_track_m=0.25, **INSTANT)  # type: ignore[arg-type]
+    state = _drive(model, [(2.0, 4.0)], 0.02)[-1]
+    # v* = 0.9 · 1.5282 = 1.37538; ω* is the rim difference over 2 b, unchanged: 2.6872.
+    assert (state.v_mps, state.omega_radps) == pytest.approx((1.37538, 2.6872), abs=1e-12)
+
+
+def test_wheel_front_end_saturates_at_v2_above_0_886_radps() -> None:
+    # At v = 2 the outer rim reaches 2.2 m/s at ω = (2.2 − 1.9564)/0.275 = 0.885818 rad/s.
+    # Just below, nothing clamps: v* = 1.9564, ω* = ω. Just above, v* drops below 1.9564 and
+    # ω* falls short of ω.
+    below = _drive(KinematicJackal(**INSTANT), [(2.0, 0.885)], 0.02)[-1]  # type: ignore[arg-type]
+    assert (below.v_mps, below.omega_radps) == pytest.approx((1.9564, 0.885), abs=1e-12)
+    above = _drive(KinematicJackal(**INSTANT), [(2.0, 0.9)], 0.02)[-1]  # type: ignore[arg-type]
+    # v_l = 1.9564 − 0.2475 = 1.7089, v_r → 2.2: v* = 1.95445, ω* = 0.4911/0.55 = 0.892909.
+    assert (above.v_mps, above.omega_radps) == pytest.approx((1.95445, 0.4911 / 0.55), abs=1e-12)
+
+
+def test_wheel_front_end_clamps_the_command_to_the_box_first() -> None:
+    # (5, −10) is clamped to (2, −4) before the mapping: the left wheel clamps, as for (2, −4).
+    state = _drive(KinematicJackal(**INSTANT), [(5.0, -10.0)], 0.02)[-1]  # type: ignore[arg-type]
+    assert (state.v_mps, state.omega_radps) == pytest.approx((1.5282, -1.3436 / 0.55), abs=1e-12)
+
+
+def test_wheel_front_end_uses_the_dynamic_models_constants() -> None:
+    # One concept, one place: the default half track is the mapping's c of JackalParams.
+    assert KinematicParams().effective_half_track_m == JackalParams().cmd_angular_gain_m
+    assert KinematicParams().use_wheel_saturation is True
+
+
+def test_flag_off_reproduces_the_unicycle_bit_for_bit() -> None:
+    # Golden values: the state of the model of commit fc8830b (sim_jackal/kinematic.py before
+    # the wheel front end existed) after this exact run, printed with float.hex. The commands
+    # exceed the box (±2.5 m/s, ±5 rad/s), so the old clamps are exercised too.
+    rng = np.random.default_rng(11)
+    commands = [(float(v), float(w)) for v, w in rng.uniform((-2.5, -5), (2.5, 5), size=(250, 2))]
+    model = KinematicJackal(
+        use_wheel_saturation=False,
+        delay_s=0.0813,
+        speed_time_constant_s=0.13,
+        turn_time_constant_s=0.07,
+        speed_gain=0.93,
+        turn_gain=1.12,
+        dt_s=0.0017,
+    )
+    model.reset(x_m=0.5, y_m=-1.0, yaw_rad=2.0)
+    states = [model.step(v, w, 0.02) for v, w in commands]
+    golden = {
+        49: ('0x1.0000000000002p+0', '0x1.059ec986f0677p-1', '-0x1.2d40269487a36p+0',
+             '0x1.5d510f515e726p+0', '-0x1.b0e0490f1298dp-2', '-0x1.7a4d74edf5e88p-4'),
+        149: ('0x1.8000000000005p+1', '0x1.db15f24d23656p-2', '-0x1.5d6fe10e941f6p+0',
+              '0x1.75554fde733a7p+0', '-0x1.e4662922724bep-2', '-0x1.e28711a20dcbcp-2'),
+        249: ('0x1.3ffffffffffebp+2', '0x1.0472bfd55c5b4p-1', '-0x1.645c40372daf1p+0',
+              '0x1.1881528e57de2p+0', '-0x1.a110320b162d6p-4', '-0x1.5fb4eeedf2492p+0'),
+    }  # fmt: skip
+    for k, expected in golden.items():
+        s = states[k]
+        got = (s.t_s, s.x_m, s.y_m, s.yaw_rad, s.v_mps, s.omega_radps)
+        assert tuple(value.hex() for value in got) == expected
+
+
+@pytest.mark.parametrize(
+    ('kwargs', 'match'),
+    [
+        ({'turn_gain': 0.9121}, 'turn_gain must be 1 with use_wheel_saturation'),
+        (
+            {'use_wheel_saturation': False, 'effective_half_track_m': 0.25},
+            'effective_half_track_m is used only with use_wheel_saturation',
+        ),
+    ],
+)
+def test_a_parameter_of_the_other_mode_is_refused(kwargs: dict[str, object], match: str) -> None:
+    with pytest.raises(SimConfigError, match=match):
+        KinematicParams(**kwargs)  # type: ignore[arg-type]
+
+
+def test_from_mapping_reads_the_flag() -> None:
+    params = KinematicParams.from_mapping(
+        {'use_wheel_saturation': False, 'turn_gain': 0.9}, source='k.yaml'
+    )
+    assert params == KinematicParams(use_wheel_saturation=False, turn_gain=0.9)
+    params = KinematicParams.from_mapping({'effective_half_track_m': 0.25}, source='k.yaml')
+    assert (params.use_wheel_saturation, params.effective_half_track_m) == (True, 0.25)
+
+
+@pytest.mark.parametrize(
+    ('data', 'match'),
+    [
+        ({'use_wheel_saturation': 'no'}, r'k\.yaml: use_wheel_saturation must be true or false'),
+        ({'use_wheel_saturation': 0}, r'k\.yaml: use_wheel_saturation must be true or false'),
+        ({'effective_half_track_m': 'wide'}, r'k\.yaml: effective_half_track_m must be a number'),
+        # A config of the old unicycle (turn_gain fitted, no flag) is refused, not misread.
+        ({'turn_gain': 0.9121}, r'k\.yaml: turn_gain must be 1 with use_wheel_saturation'),
+    ],
+)
+def test_from_mapping_bad_flag_or_mode_names_file_and_key(
+    data: dict[str, object], match: str
+) -> None:
     with pytest.raises(SimConfigError, match=match):
         KinematicParams.from_mapping(data, source='k.yaml')
