@@ -1329,7 +1329,9 @@ def _findings(table: Mapping[str, object]) -> list[str]:
             f'(paper 0.051), {law("default", c3, "pp", "rmse_m")} m on course 3 (0.0873); the '
             f'fuzzy law {law("default", c2, "fz", "rmse_m")} m (0.0306) and '
             f'{law("default", c3, "fz", "rmse_m")} m (0.0497). The relative improvement is '
-            "close to the paper's on courses 2 and 3, and about half of it on course 1.",
+            "close to the paper's on course 2, smaller on course 3 (max error "
+            f'{pc("default", c3, "max_error_m")} vs −48.0 %) and about half of it on course 1 '
+            f'(RMSE {pc("default", c1, "rmse_m")} vs −22.9 %).',
             '',
             'What was run to find out why (the Variants table; one change at a time, every '
             'course and law, nothing tuned):',
@@ -1340,9 +1342,9 @@ def _findings(table: Mapping[str, object]) -> list[str]:
                 f"1 kHz control instead of 50 Hz moves course 1's RMSE change to "
                 f'{pc("rate_1khz", c1, "rmse_m")} and leaves courses 2 and 3 within a few points '
                 f'({pc("rate_1khz", c2, "rmse_m")}, {pc("rate_1khz", c3, "rmse_m")}). The fuzzy '
-                'law gains from the faster loop on the tight figure eight (its rule surface '
-                'switches between output terms, and at 50 Hz each switch is held for 20 ms); '
-                "pure pursuit hardly changes. The absolute errors stay above the paper's."
+                'law gains from the faster loop on the tight figure eight, where it works '
+                'hardest (saturated 2 % of the time at 50 Hz); pure pursuit hardly changes. '
+                "The absolute errors stay above the paper's."
             ),
             'delay_0.068': (
                 f"The robot's 0.068 s delay acts like the faster loop on course 1 "
@@ -1413,9 +1415,9 @@ def _findings(table: Mapping[str, object]) -> list[str]:
                 lines.append(f'- `{name}`: {text}')
         lines += [
             '',
-            '**Conclusion.** The sign of every simulated improvement is reproduced. Its size '
-            'matches on courses 2 and 3; on course 1 it depends on how the run starts and on the '
-            'loop rate. The remaining gap in absolute error is explained best by the vehicle '
+            f"**Conclusion.** The paper's sign is reproduced in {agree} of {total} cells. The "
+            'size matches on course 2, is smaller on course 3 and about half on course 1, where '
+            'it depends on how the run starts and on the loop rate. The remaining gap in absolute error is explained best by the vehicle '
             "model's speed mapping: the run with the text's 0.9225 factor lands near Table "
             "10, which suggests the authors' simulation used it (or something equivalent), "
             "while this project follows PAPER.md §5 and keeps the code's 0.9782 as the "
