@@ -1417,7 +1417,8 @@ def _findings(table: Mapping[str, object]) -> list[str]:
             '',
             f"**Conclusion.** The paper's sign is reproduced in {agree} of {total} cells. The "
             'size matches on course 2, is smaller on course 3 and about half on course 1, where '
-            'it depends on how the run starts and on the loop rate. The remaining gap in absolute error is explained best by the vehicle '
+            'it depends on how the run starts and on the loop rate. The remaining gap in '
+            'absolute error is explained best by the vehicle '
             "model's speed mapping: the run with the text's 0.9225 factor lands near Table "
             "10, which suggests the authors' simulation used it (or something equivalent), "
             "while this project follows PAPER.md §5 and keeps the code's 0.9782 as the "
