@@ -277,6 +277,9 @@ def run_closed_loop(
                 print(f'started {name} (pid {nodes[name].process.pid}, domain {domain})', file=log)
             if name in READY_MARKERS:
                 nodes[name].wait_for(READY_MARKERS[name])
+            if name == 'hrbr_controller':
+                # The recorder must hear the controller before the first odometry is answered.
+                nodes['hrbr_evaluator'].wait_for('matched /cmd_vel')
         evaluator = nodes['hrbr_evaluator'].process
         while evaluator.poll() is None:
             for name in ('jackal_sim', 'hrbr_controller'):

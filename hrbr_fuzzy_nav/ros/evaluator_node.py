@@ -137,11 +137,28 @@ class EvaluatorNode(Node):
         self.status_topic = self._resolve(str(self.values['status_topic']))
         self.done_reason = ''
         self._first_odom_ns: int | None = None
-        for topic, (msg_type, _, qos) in topics.items():
-            self.create_subscription(
+        self._subscriptions_by_topic = {
+            topic: self.create_subscription(
                 msg_type, topic, self._make_callback(topic, msg_type), qos, raw=True
             )
+            for topic, (msg_type, _, qos) in topics.items()
+        }
+        self._unmatched = set(self._subscriptions_by_topic)
+        self._match_timer = self.create_timer(0.02, self._log_matches)
         self.get_logger().info(f'recording to {self.bag_path}')
+
+    def _log_matches(self) -> None:
+        """Log once per topic when a publisher is matched (``matched <topic>``).
+
+        ``hrbr-nav closed-loop`` waits for ``matched <cmd topic>`` before it starts the
+        simulator, so no command is published before the recorder hears it.
+        """
+        for topic in sorted(self._unmatched):
+            if self._subscriptions_by_topic[topic].get_publisher_count() > 0:
+                self._unmatched.discard(topic)
+                self.get_logger().info(f'matched {topic}')
+        if not self._unmatched:
+            self.destroy_timer(self._match_timer)
 
     def _resolve(self, topic: str) -> str:
         return self.resolve_topic_name(topic)

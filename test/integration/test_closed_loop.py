@@ -99,6 +99,7 @@ def test_the_bag_holds_every_message_the_nodes_published(
         ready='recording to',
     )
     ros_graph.start('hrbr_controller', {**course, 'law': 'hrbr_fuzzy'}, ready='law ')
+    ros_graph.nodes['hrbr_evaluator'].wait_for('matched /cmd_vel')
     statuses: list[str] = []
     ros_graph.node.create_subscription(
         String,
@@ -143,6 +144,7 @@ def test_killing_the_simulator_stops_the_robot_and_keeps_the_bag(
         ready='recording to',
     )
     ros_graph.start('hrbr_controller', {**course, 'law': 'hrbr_fuzzy'}, ready='law ')
+    ros_graph.nodes['hrbr_evaluator'].wait_for('matched /cmd_vel')
     commands: list[tuple[float, Twist]] = []
     ros_graph.node.create_subscription(
         Twist, 'cmd_vel', lambda m: commands.append((time.monotonic(), m)), 1000
