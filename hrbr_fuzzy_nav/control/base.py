@@ -44,8 +44,12 @@ class PathTracker(Protocol):
 
     name: str
 
-    def reset(self, waypoints: FloatArray) -> None:
-        """Start tracking ``waypoints`` (shape (N, 2), metres) from the first segment."""
+    def reset(self, waypoints: FloatArray, *, start_at_nearest: bool = False) -> None:
+        """Start tracking ``waypoints`` (shape (N, 2), metres).
+
+        From the first segment, or with ``start_at_nearest`` from the segment nearest the
+        robot's first pose (a controller restarted mid-course).
+        """
 
     def step(self, pose: Pose2D, t_s: float) -> Command:
         """Return the command for ``pose`` at time ``t_s`` [s]."""

@@ -55,9 +55,11 @@ class _TrackedLaw:
         self._tracker: SegmentTracker | None = None
         self._diagnostics: Diagnostics | None = None
 
-    def reset(self, waypoints: FloatArray) -> None:
-        """Start tracking ``waypoints`` (shape (N, 2), metres) from the first segment."""
-        self._tracker = SegmentTracker(waypoints, far_point_k=self.params.far_point_k)
+    def reset(self, waypoints: FloatArray, *, start_at_nearest: bool = False) -> None:
+        """Start tracking ``waypoints`` (shape (N, 2), metres); see ``PathTracker.reset``."""
+        self._tracker = SegmentTracker(
+            waypoints, far_point_k=self.params.far_point_k, start_at_nearest=start_at_nearest
+        )
         self._diagnostics = None
 
     def _track(self, pose: Pose2D) -> TrackingState:
@@ -131,9 +133,14 @@ class PurePursuitLaw(_TrackedLaw):
             use_textbook=params.use_textbook_pure_pursuit,
         )
 
-    def reset(self, waypoints: FloatArray) -> None:
-        """Start tracking ``waypoints``; the pursuit state restarts with a full search."""
-        super().reset(waypoints)
+    def reset(self, waypoints: FloatArray, *, start_at_nearest: bool = False) -> None:
+        """Start tracking ``waypoints``; the pursuit state restarts with a full search.
+
+        MATLAB's first call searches the whole path for the closest projection, so pure pursuit
+        itself always resumes at the nearest point; ``start_at_nearest`` sets where the segment
+        tracker (diagnostics and completion) starts.
+        """
+        super().reset(waypoints, start_at_nearest=start_at_nearest)
         self._pursuit.reset(waypoints)
 
     def step(self, pose: Pose2D, t_s: float) -> Command:  # noqa: ARG002 - time-invariant law

@@ -56,6 +56,11 @@ CONTROLLER_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
         'control_rate', 0.0, 'control rate [Hz]; 0 = one command per odometry message', 0.0, 1000.0
     ),
     SettingSpec('odom_timeout', 0.5, 'odometry older than this stops the robot [s]', 0.01, 10.0),
+    SettingSpec(
+        'start_at_nearest_segment',
+        True,
+        'start at the segment nearest the robot (a restarted controller resumes)',
+    ),
     SettingSpec('cmd_vel_stamped', False, 'publish geometry_msgs/TwistStamped', read_only=True),
     SettingSpec(
         'odom_topic',
@@ -88,6 +93,7 @@ class ControllerSettings:
     use_textbook_pure_pursuit: bool = False
     control_rate: float = 0.0
     odom_timeout: float = 0.5
+    start_at_nearest_segment: bool = True
     cmd_vel_stamped: bool = False
     odom_topic: str = 'odometry/filtered'
     cmd_topic: str = 'cmd_vel'
@@ -164,4 +170,9 @@ def build_controller(settings: ControllerSettings) -> tuple[Course, Supervisor]:
         field = 'fis_file' if settings.fis_file and settings.law == 'hrbr_fuzzy' else 'law'
         msg = f'{field}: {err}'
         raise type(err)(msg) from None
-    return course, Supervisor(law, course.waypoints, odom_timeout_s=settings.odom_timeout)
+    return course, Supervisor(
+        law,
+        course.waypoints,
+        odom_timeout_s=settings.odom_timeout,
+        start_at_nearest=settings.start_at_nearest_segment,
+    )

@@ -69,25 +69,35 @@ class Supervisor:
         law: the law; it is reset here for ``waypoints``.
         waypoints: the course, shape (N, 2) [m].
         odom_timeout_s: odometry older than this stops the robot [s], > 0.
+        start_at_nearest: begin at the segment nearest the first pose (a restarted controller
+            resumes the course instead of starting it over).
 
     Raises:
         ParamError: ``odom_timeout_s`` is not a positive finite number.
     """
 
-    def __init__(self, law: PathTracker, waypoints: FloatArray, *, odom_timeout_s: float) -> None:
+    def __init__(
+        self,
+        law: PathTracker,
+        waypoints: FloatArray,
+        *,
+        odom_timeout_s: float,
+        start_at_nearest: bool = False,
+    ) -> None:
         if not math.isfinite(odom_timeout_s) or odom_timeout_s <= 0.0:
             msg = f'odom_timeout must be > 0 s, got {odom_timeout_s!r}'
             raise ParamError(msg)
         self.law = law
         self.waypoints = waypoints
         self.odom_timeout_s = odom_timeout_s
+        self.start_at_nearest = start_at_nearest
         self.ignored_stamps = 0
         self.rejected_odometry = 0
         self.reset()
 
     def reset(self) -> None:
         """Restart the course: reset the law, forget odometry and completion."""
-        self.law.reset(self.waypoints)
+        self.law.reset(self.waypoints, start_at_nearest=self.start_at_nearest)
         self._pose: Pose2D | None = None
         self._stamp_s = -math.inf
         self._received_s = -math.inf

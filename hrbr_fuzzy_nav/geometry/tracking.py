@@ -37,10 +37,16 @@ if TYPE_CHECKING:
 
 __all__ = [
     'LAST_SEGMENT_EXTENSION_M',
+    'RESUME_TIE_TOLERANCE_M',
     'SegmentTracker',
     'TrackingState',
     'nearest_segment',
 ]
+
+RESUME_TIE_TOLERANCE_M = 0.25
+"""With ``start_at_nearest``, segments this close to the nearest count as a tie and the lowest
+index wins: every shipped course ends where it starts, and a robot placed a little behind the
+start must begin the lap, not finish it [m]."""
 
 LAST_SEGMENT_EXTENSION_M = 1.0
 """For the last segment, C = B + this distance along A→B [m] (PAPER.md §2)."""
@@ -79,16 +85,20 @@ def _clamped_distance_sq(
     return ex * ex + ey * ey
 
 
-def nearest_segment(waypoints: npt.ArrayLike, x: float, y: float) -> int:
+def nearest_segment(
+    waypoints: npt.ArrayLike, x: float, y: float, *, tie_tolerance_m: float = 0.0
+) -> int:
     """Return the index i of the segment [w_i, w_{i+1}] closest to the point (x, y).
 
-    Distances are to the segment itself (the projection clamped to its ends); on a tie the
-    lowest index wins, so a closed course whose start equals its end picks segment 0.
+    Distances are to the segment itself (the projection clamped to its ends); the lowest index
+    within ``tie_tolerance_m`` of the smallest distance wins, so a closed course whose start
+    equals its end picks segment 0 for a robot near the start.
 
     Args:
         waypoints: shape (N, 2), N ≥ 2 [m].
         x: point x [m].
         y: point y [m].
+        tie_tolerance_m: distances this close to the smallest count as a tie [m], ≥ 0.
 
     Returns:
         The segment index, 0 ≤ i ≤ N − 2.
@@ -101,12 +111,12 @@ def nearest_segment(waypoints: npt.ArrayLike, x: float, y: float) -> int:
         msg = f'nearest_segment: the point must be finite, got ({x!r}, {y!r})'
         raise ControlError(msg)
     points = [(float(px), float(py)) for px, py in check_waypoints(waypoints).tolist()]
-    best, best_index = math.inf, 0
-    for index in range(len(points) - 1):
-        dist_sq = _clamped_distance_sq(x, y, points[index], points[index + 1])
-        if dist_sq < best:
-            best, best_index = dist_sq, index
-    return best_index
+    dists = [
+        math.sqrt(_clamped_distance_sq(x, y, points[index], points[index + 1]))
+        for index in range(len(points) - 1)
+    ]
+    limit = min(dists) + tie_tolerance_m
+    return next(index for index, dist in enumerate(dists) if dist <= limit)
 
 
 class SegmentTracker:
@@ -185,7 +195,9 @@ class SegmentTracker:
         if not self._started:
             self._started = True
             if self.start_at_nearest:
-                self._segment = nearest_segment(self.waypoints, rx, ry)
+                self._segment = nearest_segment(
+                    self.waypoints, rx, ry, tie_tolerance_m=RESUME_TIE_TOLERANCE_M
+                )
         index = self._segment
         s = self._progress(index, rx, ry)
         while s > 1.0 and not self._complete:

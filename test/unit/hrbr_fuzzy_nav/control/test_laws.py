@@ -106,3 +106,32 @@ def test_textbook_pure_pursuit_scales_the_turn_rate_with_speed() -> None:
     w_matlab = matlab.step(pose, 0.0).angular_vel
     w_textbook = textbook.step(pose, 0.0).angular_vel
     assert w_textbook == pytest.approx(1.5 * w_matlab)
+
+
+@pytest.mark.parametrize('name', LAW_NAMES)
+def test_a_restarted_law_resumes_at_the_nearest_segment(name: str) -> None:
+    from hrbr_fuzzy_nav.geometry.course import load_course
+
+    waypoints = load_course('course2_c').waypoints
+    a, b = waypoints[10], waypoints[11]
+    mid = (a + b) / 2.0
+    heading = math.atan2(b[1] - a[1], b[0] - a[0])
+    law = make_law(name)
+    law.reset(waypoints, start_at_nearest=True)
+    law.step(Pose2D(float(mid[0]), float(mid[1]), heading), 0.0)
+    assert law.diagnostics.segment == 10
+    assert not law.diagnostics.complete
+    assert law.diagnostics.errors.dist_err_line == pytest.approx(0.0, abs=1e-9)
+    assert law.diagnostics.errors.theta_near == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize('name', LAW_NAMES)
+def test_near_the_start_of_a_closed_lap_resuming_begins_the_lap(name: str) -> None:
+    from hrbr_fuzzy_nav.geometry.course import load_course
+
+    waypoints = load_course('course2_c').waypoints  # ends where it starts
+    law = make_law(name)
+    law.reset(waypoints, start_at_nearest=True)
+    law.step(Pose2D(-0.05, 0.0, 0.0), 0.0)  # 5 cm behind the start, on the last segment's line
+    assert law.diagnostics.segment == 0
+    assert not law.diagnostics.complete

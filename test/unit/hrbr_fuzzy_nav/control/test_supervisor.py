@@ -29,9 +29,10 @@ class ScriptedLaw:
         self.steps: list[tuple[Pose2D, float]] = []
         self._diag: Diagnostics | None = None
 
-    def reset(self, waypoints: FloatArray) -> None:
+    def reset(self, waypoints: FloatArray, *, start_at_nearest: bool = False) -> None:
         assert waypoints.shape == (2, 2)
         self.resets += 1
+        self.start_at_nearest = start_at_nearest
 
     def step(self, pose: Pose2D, t_s: float) -> Command:
         if self.fail:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from hrbr_fuzzy_nav.errors import ControlError, CourseError, ParamError
@@ -202,3 +203,15 @@ def test_start_at_nearest_segment() -> None:
     plain = SegmentTracker(L_COURSE).update(Pose2D(3.8, 2.0, math.pi / 2.0))
     assert plain.segment == 0
     assert plain.errors.dist_err_line == pytest.approx(-2.0)
+
+
+def test_nearest_segment_tie_tolerance_prefers_the_lowest_index() -> None:
+    from hrbr_fuzzy_nav.geometry.tracking import nearest_segment
+
+    # A closed square lap: (0,0)→(2,0)→(2,2)→(0,2)→(0,0); the point (0.1, -0.05) is 0.05 m
+    # from segment 0 and 0.1 m from segment 3.
+    square = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [0.0, 0.0]])
+    assert nearest_segment(square, -0.05, 1.0) == 3
+    assert nearest_segment(square, -0.05, 0.01) == 3  # 0.05 m from segment 3, ~0.05 from 0
+    assert nearest_segment(square, -0.05, 0.01, tie_tolerance_m=0.25) == 0
+    assert nearest_segment(square, -0.05, 1.0, tie_tolerance_m=0.25) == 3  # 1 m from segment 0
