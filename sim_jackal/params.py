@@ -352,6 +352,9 @@ def load_jackal_params(path: Path | str) -> JackalParams:
     except OSError as err:
         msg = f'{path}: cannot read the vehicle configuration: {err.strerror or err}'
         raise SimConfigError(msg) from err
+    except UnicodeDecodeError as err:
+        msg = f'{path}: cannot read the vehicle configuration: not UTF-8 text ({err.reason})'
+        raise SimConfigError(msg) from None
     try:
         data: object = yaml.safe_load(text)
     except yaml.YAMLError as err:
