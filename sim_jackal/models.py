@@ -36,7 +36,8 @@ def _load_kinematic(path: Path) -> object:
         msg = f'{path}: not valid YAML: {err}'
         raise SimConfigError(msg) from None
     if data is None:
-        data = {}
+        msg = f'{path}: empty file (expected a mapping of parameter names to numbers)'
+        raise SimConfigError(msg)
     if not isinstance(data, dict):
         msg = f'{path}: must be a mapping of parameter names to numbers'
         raise SimConfigError(msg)
