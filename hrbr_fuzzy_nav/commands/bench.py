@@ -21,6 +21,7 @@ import subprocess
 import sys
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.commands.outputs import check_output_file
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
@@ -453,6 +454,7 @@ def bench_command(args: argparse.Namespace) -> int:
     if unknown:
         msg = f'--only: unknown bench script(s) {", ".join(unknown)} (known: {", ".join(known)})'
         raise InputError(msg)
+    check_output_file(args.out, '--out', make_parents=True)
     machine = machine_info()
     results: dict[str, dict[str, object]] = {}
     for name, full, quick in PLAN:

@@ -6,6 +6,8 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.commands.outputs import check_output_file
+
 if TYPE_CHECKING:
     import argparse
 
@@ -80,6 +82,8 @@ def course_show_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav course show NAME_OR_PATH [--plot OUT.png]``."""
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415 - lazy import
 
+    if args.plot is not None:
+        check_output_file(args.plot, '--plot', make_parents=True)
     course = load_course(args.course)
     print(format_course(course))
     if args.plot is not None:

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.commands.outputs import check_output_file
 from hrbr_fuzzy_nav.errors import FisError
 
 if TYPE_CHECKING:
@@ -68,6 +69,7 @@ def build_command(args: argparse.Namespace) -> int:
     if output.exists() and not args.force:
         msg = f'{output}: file exists (use --force to overwrite it)'
         raise FisError(msg)
+    check_output_file(output, '--output')
     system = build_system(load_hierarchy(args.hierarchy))
     write_fis(system, output, overwrite=args.force)
     print(

@@ -8,6 +8,7 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.commands.outputs import check_output_file
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
 if TYPE_CHECKING:
@@ -125,6 +126,10 @@ def run_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav run``."""
     from hrbr_fuzzy_nav.experiment import RunSpec, execute_run  # noqa: PLC0415 - lazy import
 
+    if args.plot is not None:
+        check_output_file(args.plot, '--plot', make_parents=True)
+    if args.trace is not None:
+        check_output_file(args.trace, '--trace')
     spec = RunSpec.from_args(args)
     result = execute_run(spec, show_progress=not args.json)
     if args.trace is not None:

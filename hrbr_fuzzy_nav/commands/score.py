@@ -16,6 +16,7 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.commands.outputs import check_output_file
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
@@ -111,6 +112,11 @@ def score_command(args: argparse.Namespace) -> int:
         if value is not None and not (math.isfinite(value) and value > 0.0):
             msg = f'{option}: must be a finite number > 0, got {value!r}'
             raise InputError(msg)
+    if not (math.isfinite(args.far_point_k) and 0.0 <= args.far_point_k <= 1.0):
+        msg = f'--far-point-k: must be a finite number in [0, 1], got {args.far_point_k!r}'
+        raise InputError(msg)
+    if args.plot is not None:
+        check_output_file(args.plot, '--plot', make_parents=True)
     course = load_course(args.course)
     speed_mps = course.speed_mps if args.speed is None else float(args.speed)
     score, bag = score_bag(
