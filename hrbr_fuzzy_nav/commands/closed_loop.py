@@ -5,12 +5,17 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
+import math
 from pathlib import Path
 import sys
 
+from hrbr_fuzzy_nav.errors import InputError, ParamError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
-__all__ = ['register']
+__all__ = ['check_arguments', 'register']
+
+MAX_DOMAIN_ID = 232
+"""The largest ROS_DOMAIN_ID DDS can map to ports (ROS 2 docs: "The domain ID")."""
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -58,13 +63,51 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.set_defaults(handler=closed_loop_command)
 
 
+def check_arguments(args: argparse.Namespace) -> None:
+    """Check the options before any process starts, so bad input exits 2 at once.
+
+    Raises:
+        InputError: a number out of range, an unloadable course, or an ``--out`` that is not
+            a folder; the message names the option.
+    """
+    from hrbr_fuzzy_nav.control.settings import ControllerSettings  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+
+    for option, value, low, low_ok in (
+        ('--speed', args.speed, 0.0, False),
+        ('--rate', args.rate, 0.0, True),
+        ('--delay', args.delay, 0.0, True),
+        ('--timeout', args.timeout, 0.0, False),
+    ):
+        if value is not None and not (
+            math.isfinite(value) and (value >= low if low_ok else value > low)
+        ):
+            relation = '>=' if low_ok else '>'
+            msg = f'{option}: must be a finite number {relation} {low:g}, got {value!r}'
+            raise InputError(msg)
+    try:
+        ControllerSettings().with_values({'linear_velocity': args.speed})
+    except ParamError as err:
+        msg = f'--speed: {err}'
+        raise ParamError(msg) from None
+    if args.domain_id is not None and not 0 <= args.domain_id <= MAX_DOMAIN_ID:
+        msg = f'--domain-id: must be in [0, {MAX_DOMAIN_ID}], got {args.domain_id}'
+        raise InputError(msg)
+    if args.out is not None:
+        folder: Path = args.out
+        while not folder.exists() and folder != folder.parent:
+            folder = folder.parent
+        if folder.exists() and not folder.is_dir():
+            msg = f'{args.out}: --out: {folder} is not a directory'
+            raise InputError(msg)
+    load_course(args.course)
+
+
 def closed_loop_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav closed-loop``."""
     from hrbr_fuzzy_nav.closed_loop import run_closed_loop  # noqa: PLC0415
 
-    if args.rate is not None and args.rate < 0:
-        print('error: --rate: must be >= 0', file=sys.stderr)
-        return 2
+    check_arguments(args)
     out = args.out
     if out is None:
         stamp = datetime.datetime.now(tz=datetime.timezone.utc).strftime('%Y%m%dT%H%M%S')
