@@ -355,12 +355,16 @@ def _display(argv: tuple[str, ...]) -> str:
 
 
 def _run(argv: tuple[str, ...], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    escaped = ''
     try:
         code = main(list(argv))
     except SystemExit as stop:
         code = stop.code if isinstance(stop.code, int) else 1
+    except Exception as err:  # what the console script would show as a traceback
+        code = 1
+        escaped = f'Traceback (escaped cli.main): {type(err).__name__}: {err}\n'
     captured = capsys.readouterr()
-    return code, captured.out, captured.err
+    return code, captured.out, captured.err + escaped
 
 
 def _params() -> list[object]:
