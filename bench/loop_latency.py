@@ -47,7 +47,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
+    from collections.abc import Callable, Sequence
 
     from hrbr_fuzzy_nav.closed_loop import NodeProcess
     from hrbr_fuzzy_nav.types import FloatArray
@@ -57,8 +57,6 @@ DROP_TARGET = 0
 WIGGLE_AMPLITUDE_M = 0.3
 WIGGLE_WAVELENGTH_M = 4.0
 ECHO_READY = 'echo node ready'
-QUEUE_DEPTH = 100
-"""The controller's odometry subscription depth; the echo node uses the same."""
 
 
 # ----------------------------------------------------------------------------- echo node
@@ -70,15 +68,20 @@ def run_echo_node() -> int:
     The command carries the odometry's stamp back (``linear.y`` = sec, ``linear.z`` = nanosec),
     so the baseline's pairing is exact.
 
-    Same shape as the controller node: one ``spin_once`` loop, depth-100 subscription, depth-10
-    publisher, the command stamped with the node clock.
+    Same shape as the controller node: the same spin loop (:func:`hrbr_fuzzy_nav.ros.spin.spin`)
+    and signal handling, the same odometry subscription depth, a depth-10 publisher, the
+    command stamped with the node clock.
     """
     from geometry_msgs.msg import TwistStamped  # noqa: PLC0415
     from nav_msgs.msg import Odometry  # noqa: PLC0415
     import rclpy  # noqa: PLC0415
     from rclpy.node import Node  # noqa: PLC0415
+    from rclpy.signals import SignalHandlerOptions  # noqa: PLC0415
 
-    rclpy.init()
+    from hrbr_fuzzy_nav.ros.controller_node import ODOM_QUEUE_DEPTH  # noqa: PLC0415
+    from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals  # noqa: PLC0415
+
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = Node('latency_echo')
     publisher = node.create_publisher(TwistStamped, 'echo/cmd', 10)
 
@@ -90,12 +93,12 @@ def run_echo_node() -> int:
         out.twist.linear.z = float(msg.header.stamp.nanosec)
         publisher.publish(out)
 
-    node.create_subscription(Odometry, 'echo/odom', echo, QUEUE_DEPTH)
+    node.create_subscription(Odometry, 'echo/odom', echo, ODOM_QUEUE_DEPTH)
     print(ECHO_READY, flush=True)
     try:
-        while rclpy.ok():
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except KeyboardInterrupt:
+        with stop_on_signals():
+            spin(node)
+    except StopRequested:
         pass
     finally:
         node.destroy_node()  # type: ignore[no-untyped-call]
@@ -144,7 +147,7 @@ def _percentiles_ms(latencies_ns: FloatArray) -> dict[str, float]:
     }
 
 
-class _Probe:
+class Probe:
     """The benchmark's rclpy node: publishes odometry, records commands with RMW stamps."""
 
     def __init__(self, domain_id: int) -> None:
@@ -174,6 +177,7 @@ class _Probe:
             'echo': [],
         }
         self.subscriptions = {}
+        self.publish_lag_ms: FloatArray = np.zeros(0)
         for target, topic in (('controller', 'cmd_vel'), ('echo', 'echo/cmd')):
 
             def record(msg: TwistStamped, info: object, target: str = target) -> None:
@@ -192,11 +196,13 @@ class _Probe:
             )
 
     def spin_for(self, seconds: float) -> None:
+        """Spin the probe node for ``seconds``."""
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=0.01)
 
     def wait_connected(self, target: str, *, timeout_s: float = 30.0) -> None:
+        """Wait until ``target``'s odometry subscriber and command publisher are matched."""
         from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError  # noqa: PLC0415
 
         deadline = time.monotonic() + timeout_s
@@ -212,9 +218,18 @@ class _Probe:
         raise HrbrFuzzyNavError(msg)
 
     def run_phase(
-        self, target: str, poses: FloatArray, rate_hz: float
+        self,
+        target: str,
+        poses: FloatArray,
+        rate_hz: float,
+        *,
+        on_sent: Callable[[int], None] | None = None,
     ) -> tuple[list[int], list[tuple[int, int, int, float]], float]:
-        """Publish ``poses`` at ``rate_hz``; return send stamps, the commands, achieved rate."""
+        """Publish ``poses`` at ``rate_hz``; return send stamps, the commands, achieved rate.
+
+        ``on_sent(k)`` runs after message k is published (e.g. to sample the node's memory).
+        :attr:`publish_lag_ms` holds how late each publish was against its schedule [ms].
+        """
         msg = self._odometry_type()
         msg.header.frame_id = 'odom'
         msg.child_frame_id = 'base_link'
@@ -223,6 +238,7 @@ class _Probe:
         received.clear()
         period_s = 1.0 / rate_hz
         sent_ns: list[int] = []
+        lag_s: list[float] = []
         rows = [(float(x), float(y), float(yaw)) for x, y, yaw in poses]
         start = time.perf_counter()
         next_s = start
@@ -232,6 +248,7 @@ class _Probe:
                 if now >= next_s:
                     break
                 self.executor.spin_once(timeout_sec=min(next_s - now, 0.01))
+            lag_s.append(now - next_s)
             next_s += period_s
             msg.pose.pose.position.x = x
             msg.pose.pose.position.y = y
@@ -241,7 +258,10 @@ class _Probe:
             msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
             publisher.publish(msg)
             sent_ns.append(stamp_ns)
+            if on_sent is not None:
+                on_sent(len(sent_ns) - 1)
         elapsed_s = time.perf_counter() - start
+        self.publish_lag_ms = np.asarray(lag_s, dtype=np.float64) * 1e3
         deadline = time.monotonic() + 3.0
         while len(received) < len(rows) and time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=0.01)
@@ -250,12 +270,13 @@ class _Probe:
         return sent_ns, list(received), achieved_hz
 
     def close(self) -> None:
+        """Shut the probe's executor, node and context down."""
         self.executor.shutdown()
         self.node.destroy_node()  # type: ignore[no-untyped-call]
         self.context.try_shutdown()
 
 
-def _expected_controller(
+def expected_commands(
     poses: Sequence[FloatArray], sent_ns: Sequence[Sequence[int]], settings: object
 ) -> list[list[float]]:
     """Replay each phase's odometry through the controller's own core: the expected ω values."""
@@ -309,6 +330,24 @@ def repeat_fraction(expected: Sequence[float]) -> float:
         return 0.0
     values = np.asarray(expected, dtype=np.float64)
     return float(np.mean(values[1:] == values[:-1]))
+
+
+def matched_latencies(
+    sent_ns: Sequence[int],
+    received: Sequence[tuple[int, int, int, float]],
+    expected: Sequence[float],
+    *,
+    echo: bool = False,
+) -> tuple[np.ndarray[tuple[int], np.dtype[np.int64]], FloatArray]:
+    """Return (odometry index, latency [ns]) of every command that :func:`align` pairs.
+
+    Commands that :func:`align` cannot explain are left out; so is every dropped message.
+    """
+    got = [float(r[2]) if echo else r[3] for r in received]
+    pairs = [(i, k) for k, i in enumerate(align(expected, got)) if i >= 0]
+    index = np.array([i for i, _ in pairs], dtype=np.int64)
+    latency = np.array([received[k][0] - sent_ns[i] for i, k in pairs], dtype=np.float64)
+    return index, latency
 
 
 def _phase_result(
@@ -406,7 +445,7 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
         temp = tempfile.TemporaryDirectory(prefix='loop_latency_')
         log_dir = Path(temp.name)
     nodes: list[NodeProcess] = []
-    probe: _Probe | None = None
+    probe: Probe | None = None
     results: list[dict[str, object]] = []
     try:
         controller = NodeProcess.start(
@@ -426,7 +465,7 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
         nodes.append(echo)
         controller.wait_for('law ', timeout_s=60.0)
         echo.wait_for(ECHO_READY, timeout_s=60.0)
-        probe = _Probe(domain_id)
+        probe = Probe(domain_id)
         for target in ('echo', 'controller'):
             probe.wait_connected(target)
             sent_sets = []
@@ -438,7 +477,7 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
                 sent_sets.append(sent)
                 runs.append((label, rate, achieved, sent, received))
             if target == 'controller':
-                expected = _expected_controller(pose_sets, sent_sets, settings)
+                expected = expected_commands(pose_sets, sent_sets, settings)
             else:
                 expected = [[float(v) for v in sent] for sent in sent_sets]
             for (label, rate, achieved, sent, received), want in zip(runs, expected, strict=True):

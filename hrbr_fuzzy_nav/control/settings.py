@@ -57,6 +57,13 @@ CONTROLLER_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
     ),
     SettingSpec('odom_timeout', 0.5, 'odometry older than this stops the robot [s]', 0.01, 10.0),
     SettingSpec(
+        'diagnostics_rate',
+        50.0,
+        'rate of ~/errors, ~/fired_rules, ~/aim_point [Hz]; 0 = with every command',
+        0.0,
+        1000.0,
+    ),
+    SettingSpec(
         'start_at_nearest_segment',
         True,
         'start at the segment nearest the robot (a restarted controller resumes)',
@@ -93,6 +100,7 @@ class ControllerSettings:
     use_textbook_pure_pursuit: bool = False
     control_rate: float = 0.0
     odom_timeout: float = 0.5
+    diagnostics_rate: float = 50.0
     start_at_nearest_segment: bool = True
     cmd_vel_stamped: bool = False
     odom_topic: str = 'odometry/filtered'

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import json
 import math
-import signal
 import sys
 import time
 from typing import TYPE_CHECKING
@@ -47,12 +46,14 @@ from hrbr_fuzzy_nav.ros.conversions import (
     waypoints_to_path,
 )
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
+from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
 
 if TYPE_CHECKING:
     from rcl_interfaces.msg import SetParametersResult
     from rclpy.parameter import Parameter
     from rclpy.timer import Timer
 
+    from hrbr_fuzzy_nav.control.base import Diagnostics
     from hrbr_fuzzy_nav.control.supervisor import SupervisorOutput
     from hrbr_fuzzy_nav.types import Command
 
@@ -63,6 +64,11 @@ LATCHED = QoSProfile(
 )
 STOP_REPEATS = 3
 """How many zero commands are sent on every transition into a stop and at shutdown."""
+ODOM_QUEUE_DEPTH = 1000
+"""Odometry subscription depth: 1 s of 1 kHz odometry, so a scheduler or GC stall of the node
+shorter than that delays messages instead of dropping them (latency grows only while a backlog
+exists). A depth of 100 lost messages at 1 kHz on a loaded 2-core machine
+(``docs/performance.md``)."""
 
 
 class ControllerNode(Node):
@@ -80,6 +86,7 @@ class ControllerNode(Node):
         self.commands_published = 0
         self.odometry_received = 0
         self._last_log_s: dict[str, float] = {}
+        self._diagnostics_slot = -1
 
         stamped = self.settings.cmd_vel_stamped
         self._cmd_pub = self.create_publisher(
@@ -90,7 +97,9 @@ class ControllerNode(Node):
         self._aim_pub = self.create_publisher(PointStamped, '~/aim_point', 10)
         self._errors_pub = self.create_publisher(Float64MultiArray, '~/errors', 10)
         self._rules_pub = self.create_publisher(Int32MultiArray, '~/fired_rules', 10)
-        self.create_subscription(Odometry, self.settings.odom_topic, self._on_odometry, 100)
+        self.create_subscription(
+            Odometry, self.settings.odom_topic, self._on_odometry, ODOM_QUEUE_DEPTH
+        )
         self._timer: Timer | None = None
         self._configure_timers()
         self.add_on_set_parameters_callback(self._validate_parameters)
@@ -194,9 +203,26 @@ class ControllerNode(Node):
             self._send_stop()
             return
         self._publish_command(out.command)
-        diag = out.diagnostics
-        if diag is None:
-            return
+        if out.diagnostics is not None and self._diagnostics_due():
+            self._publish_diagnostics(out.diagnostics)
+
+    def _diagnostics_due(self) -> bool:
+        """Whether this command's diagnostics go out (at most ``diagnostics_rate`` Hz).
+
+        Steady time is cut into slots of 1 / ``diagnostics_rate`` s and the first command in
+        each slot publishes: odometry at or below the rate publishes every time, 1 kHz
+        odometry at the default 50 Hz pays three more publishes once in 20 messages.
+        """
+        rate = self.settings.diagnostics_rate
+        if rate <= 0.0:
+            return True
+        slot = int(self._now_s() * rate)
+        if slot == self._diagnostics_slot:
+            return False
+        self._diagnostics_slot = slot
+        return True
+
+    def _publish_diagnostics(self, diag: Diagnostics) -> None:
         e = diag.errors
         self._errors_pub.publish(
             Float64MultiArray(
@@ -272,34 +298,23 @@ class ControllerNode(Node):
         time.sleep(0.05)  # let the last messages leave before the context shuts down
 
 
-class _StopRequested(Exception):  # noqa: N818 - a control-flow signal, not an error
-    """Raised from a signal handler so the node can stop the robot before exiting."""
-
-
-def _raise_stop(signum: int, frame: object) -> None:  # noqa: ARG001
-    raise _StopRequested(signal.Signals(signum).name)
-
-
 def main(args: list[str] | None = None) -> int:
     """Run the controller node until SIGINT/SIGTERM; the robot is stopped on the way out."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    signal.signal(signal.SIGINT, _raise_stop)
-    signal.signal(signal.SIGTERM, _raise_stop)
     node: ControllerNode | None = None
     code = 0
     reason = 'shutdown'
     try:
-        node = ControllerNode()
-        while rclpy.ok():
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except _StopRequested as stop:
-        reason = f'stopped by {stop}'
-    except HrbrFuzzyNavError as err:
-        print(f'error: {err}', file=sys.stderr)
-        code = 2
-    finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        with stop_on_signals():
+            try:
+                node = ControllerNode()
+                spin(node)
+            except StopRequested as stop:
+                reason = f'stopped by {stop}'
+            except HrbrFuzzyNavError as err:
+                print(f'error: {err}', file=sys.stderr)
+                code = 2
+    finally:  # signals are ignored from here on: the stop always goes out
         if node is not None:
             node.shutdown(reason)
             node.destroy_node()

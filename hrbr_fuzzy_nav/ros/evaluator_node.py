@@ -16,7 +16,6 @@ import datetime
 import json
 import math
 from pathlib import Path
-import signal
 import sys
 import time
 from typing import TYPE_CHECKING
@@ -35,6 +34,7 @@ from std_msgs.msg import String
 from hrbr_fuzzy_nav.control.settings import SettingSpec
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
+from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -267,38 +267,26 @@ def _summary(result: dict[str, object]) -> str:
     )
 
 
-class _StopRequested(Exception):  # noqa: N818 - a control-flow signal
-    """Raised from a signal handler so the bag is closed before exiting."""
-
-
-def _raise_stop(signum: int, frame: object) -> None:  # noqa: ARG001
-    raise _StopRequested(signal.Signals(signum).name)
-
-
 def main(args: list[str] | None = None) -> int:
     """Record until the course is complete, the time limit, or SIGINT/SIGTERM; then score."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    signal.signal(signal.SIGINT, _raise_stop)
-    signal.signal(signal.SIGTERM, _raise_stop)
     node: EvaluatorNode | None = None
     code = 0
     interrupted = ''
     try:
-        node = EvaluatorNode()
-        while rclpy.ok() and not node.done_reason:
-            rclpy.spin_once(node, timeout_sec=0.1)
-        # Take what is already queued (the last commands before the stop) before closing.
-        deadline = time.monotonic() + 0.2
-        while rclpy.ok() and time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.02)
-    except _StopRequested as stop:
-        interrupted = f'interrupted by {stop}'
-    except HrbrFuzzyNavError as err:
-        print(f'error: {err}', file=sys.stderr)
-        code = 2
-    finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        with stop_on_signals():
+            try:
+                node = EvaluatorNode()
+                evaluator = node
+                spin(node, until=lambda: bool(evaluator.done_reason))
+                # Take what is already queued (the last commands before the stop) before closing.
+                spin(node, duration_s=0.2)
+            except StopRequested as stop:
+                interrupted = f'interrupted by {stop}'
+            except HrbrFuzzyNavError as err:
+                print(f'error: {err}', file=sys.stderr)
+                code = 2
+    finally:  # signals are ignored from here on: the bag is always closed
         if node is not None:
             node.finish(interrupted=interrupted)
             node.destroy_node()

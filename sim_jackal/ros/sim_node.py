@@ -15,7 +15,6 @@ the robot back at its start pose at time 0.
 from __future__ import annotations
 
 import math
-import signal
 import sys
 import time
 from typing import TYPE_CHECKING, Any
@@ -36,6 +35,7 @@ from hrbr_fuzzy_nav.ros.conversions import (
     vehicle_state_to_odometry,
 )
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
+from hrbr_fuzzy_nav.ros.spin import StopRequested, stop_on_signals
 from sim_jackal.command_gate import CommandGate
 from sim_jackal.errors import SimJackalError
 from sim_jackal.models import MODEL_NAMES, make_vehicle
@@ -244,32 +244,22 @@ class SimNode(Node):
             self._publish_state()
 
 
-class _StopRequested(Exception):  # noqa: N818 - a control-flow signal
-    """Raised from a signal handler to leave the loop cleanly."""
-
-
-def _raise_stop(signum: int, frame: object) -> None:  # noqa: ARG001
-    raise _StopRequested(signal.Signals(signum).name)
-
-
 def main(args: list[str] | None = None) -> int:
     """Run the simulator until SIGINT/SIGTERM."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    signal.signal(signal.SIGINT, _raise_stop)
-    signal.signal(signal.SIGTERM, _raise_stop)
     node: SimNode | None = None
     code = 0
     try:
-        node = SimNode()
-        node.run()
-    except _StopRequested:
-        pass
-    except (HrbrFuzzyNavError, SimJackalError) as err:
-        print(f'error: {err}', file=sys.stderr)
-        code = 2
-    finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        with stop_on_signals():
+            try:
+                node = SimNode()
+                node.run()
+            except StopRequested:
+                pass
+            except (HrbrFuzzyNavError, SimJackalError) as err:
+                print(f'error: {err}', file=sys.stderr)
+                code = 2
+    finally:  # signals are ignored from here on
         if node is not None:
             time.sleep(0.1)  # let the last odometry reach reliable subscribers
             node.get_logger().info(

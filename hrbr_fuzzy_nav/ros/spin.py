@@ -1,0 +1,100 @@
+"""Spinning a node and stopping it on SIGINT/SIGTERM: the one loop every node's ``main`` uses.
+
+Each node initialises rclpy with ``SignalHandlerOptions.NO`` and installs :func:`stop_on_signals`
+instead: a signal raises :class:`StopRequested` in the main thread, so ``main`` can still
+publish (a zero command, a final status, a closed bag) before the context goes. rclpy's own
+handlers would shut the context down first.
+
+:func:`spin` keeps one ``SingleThreadedExecutor`` for the whole run. ``rclpy.spin_once(node)``
+adds the node to the global executor and removes it again on every call, and a ``timeout_sec``
+creates a fresh rcl timer per call; at 1 kHz odometry that is paid per message
+(``docs/performance.md``, controller loop latency). Instead a no-op wake timer
+(``wake_period_s``) bounds how long a blocking wait can hold off a signal or the ``until``
+predicate. ``rclpy.experimental.EventsExecutor`` was tried and not used: in ros-jazzy-rclpy
+7.1.6 a node with a timer and a subscription never got a callback under it (the process spun
+at 80 % CPU and ignored SIGTERM), and it installs its own SIGINT/SIGTERM handling that shuts
+the context down before ``main`` can stop the robot.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+import contextlib
+import signal
+import time
+from typing import TYPE_CHECKING
+
+from rclpy.executors import SingleThreadedExecutor
+
+if TYPE_CHECKING:
+    from rclpy.node import Node
+
+__all__ = ['WAKE_PERIOD_S', 'StopRequested', 'spin', 'stop_on_signals']
+
+WAKE_PERIOD_S = 0.1
+"""Longest a blocking wait holds off a signal or the ``until`` predicate [s]."""
+
+
+class StopRequested(Exception):  # noqa: N818 - a control-flow signal, not an error
+    """Raised in the main thread by SIGINT/SIGTERM so the node can clean up before exiting."""
+
+
+def _raise_stop(signum: int, frame: object) -> None:  # noqa: ARG001
+    raise StopRequested(signal.Signals(signum).name)
+
+
+@contextlib.contextmanager
+def stop_on_signals() -> Iterator[None]:
+    """Raise :class:`StopRequested` on SIGINT/SIGTERM inside the block; ignore both after it.
+
+    Ignoring them on the way out keeps a second signal from interrupting the clean-up (the
+    stop commands, the bag's summary) that follows the block.
+    """
+    signal.signal(signal.SIGINT, _raise_stop)
+    signal.signal(signal.SIGTERM, _raise_stop)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+
+
+def spin(
+    node: Node,
+    *,
+    until: Callable[[], bool] | None = None,
+    duration_s: float | None = None,
+    wake_period_s: float = WAKE_PERIOD_S,
+) -> None:
+    """Run ``node``'s callbacks until the context shuts down, ``until()`` holds or time is up.
+
+    Args:
+        node: the node to spin (added to a private executor for this call).
+        until: checked after every callback and at least every ``wake_period_s``; None = never.
+        duration_s: spin at most this long [s]; None = no limit.
+        wake_period_s: period of the no-op timer that bounds each blocking wait [s].
+
+    Raises:
+        StopRequested: from the signal handlers of :func:`stop_on_signals`.
+    """
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    wake = node.create_timer(wake_period_s, _wake)
+    deadline = None if duration_s is None else time.monotonic() + duration_s
+    try:
+        while node.context.ok() and not (until is not None and until()):
+            if deadline is None:
+                executor.spin_once()
+                continue
+            remaining_s = deadline - time.monotonic()
+            if remaining_s <= 0.0:
+                break
+            executor.spin_once(timeout_sec=remaining_s)
+    finally:
+        node.destroy_timer(wake)
+        executor.remove_node(node)
+        executor.shutdown(timeout_sec=0.0)
+
+
+def _wake() -> None:
+    """The wake timer's callback: nothing to do, the wait has returned."""

@@ -1,0 +1,120 @@
+"""Soak test of the controller node (issue 6 §3): 1 kHz odometry for 60 s.
+
+The installed ``hrbr_controller`` runs in per-message mode (one command per odometry message)
+and this test process publishes odometry along the course at 1 kHz with the benchmark's probe
+(``bench/loop_latency.py``: the same poses, the same pairing of commands to odometry through
+the controller's own core). Asserted, with the measured numbers in every message:
+
+* no message dropped by the controller: every odometry message is answered by its command;
+* no latency growth: the p99 latency of the last 10 s is within 2x that of the first 10 s;
+* memory growth under 5 MB: the controller's VmRSS after 5 s vs at the end.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+import sys
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pytest
+
+from hrbr_fuzzy_nav.control.settings import ControllerSettings
+from hrbr_fuzzy_nav.geometry.course import load_course
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the checkout, for bench/
+from bench import loop_latency
+
+if TYPE_CHECKING:
+    from test.integration.conftest import RosGraph
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+RATE_HZ = 1000.0
+DURATION_S = 60.0
+WINDOW_S = 10.0
+MEMORY_SAMPLE_S = 5.0
+MAX_P99_GROWTH = 2.0
+MAX_RSS_GROWTH_KIB = 5 * 1024
+
+
+def vm_rss_kib(pid: int) -> int:
+    """Return the resident set size of process ``pid`` [KiB] from ``/proc/<pid>/status``."""
+    for line in Path(f'/proc/{pid}/status').read_text(encoding='utf-8').splitlines():
+        if line.startswith('VmRSS:'):
+            return int(line.split()[1])
+    msg = f'/proc/{pid}/status: no VmRSS line'
+    raise AssertionError(msg)
+
+
+def test_controller_keeps_up_with_1khz_odometry_for_60_s(ros_graph: RosGraph) -> None:
+    course = 'course2_c'
+    settings = ControllerSettings(
+        law='hrbr_fuzzy', course=course, control_rate=0.0, odom_timeout=10.0, cmd_vel_stamped=True
+    )
+    controller = ros_graph.start(
+        'hrbr_controller',
+        {
+            'law': settings.law,
+            'course': course,
+            'control_rate': 0.0,
+            'odom_timeout': settings.odom_timeout,
+            'cmd_vel_stamped': True,
+        },
+        ready='law ',
+    )
+    count = round(RATE_HZ * DURATION_S)
+    waypoints = load_course(course).waypoints
+    length_m = float(np.sum(np.hypot(*np.diff(waypoints, axis=0).T)))
+    poses = loop_latency.course_poses(waypoints, count, start_m=0.0, step_m=0.9 * length_m / count)
+
+    pid = controller.process.pid
+    rss_kib: dict[str, int] = {}
+    sample_at = round(RATE_HZ * MEMORY_SAMPLE_S)
+
+    def sample(k: int) -> None:
+        if k == sample_at:
+            rss_kib['after_5s'] = vm_rss_kib(pid)
+
+    probe = loop_latency.Probe(ros_graph.domain_id)
+    try:
+        probe.wait_connected('controller')
+        sent_ns, received, achieved_hz = probe.run_phase(
+            'controller', poses, RATE_HZ, on_sent=sample
+        )
+        rss_kib['end'] = vm_rss_kib(pid)
+        lag_ms = probe.publish_lag_ms
+    finally:
+        probe.close()
+
+    expected = loop_latency.expected_commands([poses], [sent_ns], settings)[0]
+    index, latency_ns = loop_latency.matched_latencies(sent_ns, received, expected)
+    answered = len(index)
+    publisher = (
+        f'publisher: {achieved_hz:.1f} Hz achieved, lag behind schedule p99 '
+        f'{np.percentile(lag_ms, 99):.2f} ms, max {np.max(lag_ms):.2f} ms'
+    )
+    assert answered == count, (
+        f'{count - answered} of {count} odometry messages not answered '
+        f'({len(received)} commands received; {publisher})'
+    )
+
+    window = round(RATE_HZ * WINDOW_S)
+    latency_ms = latency_ns * 1e-6
+    first = float(np.percentile(latency_ms[index < window], 99))
+    last = float(np.percentile(latency_ms[index >= count - window], 99))
+    assert last <= MAX_P99_GROWTH * first, (
+        f'p99 latency grew: last {WINDOW_S:g} s {last:.3f} ms vs first {WINDOW_S:g} s '
+        f'{first:.3f} ms (x{last / first:.2f} > x{MAX_P99_GROWTH:g}; {publisher})'
+    )
+
+    growth_kib = rss_kib['end'] - rss_kib['after_5s']
+    assert growth_kib < MAX_RSS_GROWTH_KIB, (
+        f'controller VmRSS grew {growth_kib / 1024:.2f} MiB between 5 s '
+        f'({rss_kib["after_5s"] / 1024:.1f} MiB) and the end ({rss_kib["end"] / 1024:.1f} MiB)'
+    )
+    # The numbers of a passing run, for the report (pytest -s shows them).
+    print(
+        f'soak: {answered}/{count} answered; p99 first {first:.3f} ms, last {last:.3f} ms; '
+        f'VmRSS {rss_kib["after_5s"] / 1024:.1f} -> {rss_kib["end"] / 1024:.1f} MiB; {publisher}'
+    )
