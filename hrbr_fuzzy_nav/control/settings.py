@@ -27,6 +27,7 @@ __all__ = [
     'ControllerSettings',
     'SettingSpec',
     'build_controller',
+    'check_setting',
 ]
 
 
@@ -120,7 +121,7 @@ class ControllerSettings:
             if spec is None:
                 msg = f'unknown controller parameter {name!r}'
                 raise ParamError(msg)
-            _check_value(spec, value)
+            check_setting(spec, value)
         return replace(self, **values)  # type: ignore[arg-type]
 
     def law_params(self) -> LawParams:
@@ -138,7 +139,12 @@ class ControllerSettings:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
-def _check_value(spec: SettingSpec, value: object) -> None:
+def check_setting(spec: SettingSpec, value: object) -> None:
+    """Check ``value`` against ``spec``: its type (an int is a float), range and choices.
+
+    Raises:
+        ParamError: naming the parameter, what it must be and the value given.
+    """
     expected = type(spec.default)
     ok_type = isinstance(value, expected) and not (expected is float and isinstance(value, bool))
     if expected is float and isinstance(value, int) and not isinstance(value, bool):

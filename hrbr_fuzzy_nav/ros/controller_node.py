@@ -194,7 +194,10 @@ class ControllerNode(Node):
         if out.changed:
             self._publish_status(out.status, out.reason)
             if out.status is Status.STOPPED:
-                self.get_logger().warning(f'stopping the robot: {out.reason}')
+                # One line per kind of stop (the text before the first ':'), throttled: a
+                # stream that flips between good and bad odometry must not log per message.
+                kind = out.reason.split(':', 1)[0]
+                self._log_throttled(f'stop:{kind}', f'stopping the robot: {out.reason}')
             elif out.status is Status.COMPLETE:
                 self.get_logger().info('course complete: robot stopped')
         if out.status is Status.WAITING:

@@ -32,7 +32,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
 from hrbr_fuzzy_nav.control.settings import SettingSpec
-from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError
+from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
 
@@ -103,7 +103,11 @@ class EvaluatorNode(Node):
         from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder  # noqa: PLC0415
         from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
 
-        self.course = load_course(str(self.values['course']))  # fail fast on a bad course
+        try:
+            self.course = load_course(str(self.values['course']))  # fail fast on a bad course
+        except InputError as err:
+            msg = f'course: {err}'
+            raise type(err)(msg) from None
         self.bag_path = self._bag_path()
         stamped = bool(self.values['cmd_vel_stamped'])
         cmd_type = TwistStamped if stamped else Twist

@@ -1,8 +1,11 @@
 """Declare a node's parameters from a settings schema, with descriptors and ranges.
 
-rclpy itself then refuses out-of-range numbers (``FloatingPointRange``) with a reason naming
-the parameter; cross-field and file checks happen in the pure layer's builder, called from the
-node's on-set callback.
+Descriptors carry the description, the range (``FloatingPointRange``, which ``ros2 param
+describe`` shows and rclpy enforces for doubles) and ``read_only``. Typing is dynamic so that
+``-p linear_velocity:=1`` is the number 1.0 rather than a type error, and every value is then
+checked by the pure layer's :func:`~hrbr_fuzzy_nav.control.settings.check_setting`, which
+names the parameter. A bad start-up value raises :class:`~hrbr_fuzzy_nav.errors.ParamError`
+(the node exits 2); cross-field and file checks happen in the node's on-set callback.
 """
 
 from __future__ import annotations
@@ -10,15 +13,20 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
+from rclpy.exceptions import ParameterException
+
+from hrbr_fuzzy_nav.control.settings import check_setting
+from hrbr_fuzzy_nav.errors import ParamError
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
 
     from rclpy.node import Node
+    from rclpy.parameter import Parameter
 
     from hrbr_fuzzy_nav.control.settings import SettingSpec
 
-__all__ = ['declare_settings', 'parameter_values']
+__all__ = ['check_parameters', 'declare_settings', 'parameter_values']
 
 _TYPES = {
     bool: ParameterType.PARAMETER_BOOL,
@@ -29,7 +37,12 @@ _TYPES = {
 
 
 def declare_settings(node: Node, schema: Iterable[SettingSpec]) -> None:
-    """Declare one parameter per spec, typed by its default, with its range and description."""
+    """Declare one parameter per spec, with its range and description, and check its value.
+
+    Raises:
+        ParamError: a start-up value (``-p``, a parameter file) is out of range, of the wrong
+            type or not one of the choices; the message names the parameter.
+    """
     for spec in schema:
         descriptor = ParameterDescriptor(
             name=spec.name,
@@ -37,6 +50,7 @@ def declare_settings(node: Node, schema: Iterable[SettingSpec]) -> None:
             description=spec.description
             + (f' (one of: {", ".join(spec.choices)})' if spec.choices else ''),
             read_only=spec.read_only,
+            dynamic_typing=True,
         )
         if isinstance(spec.default, float) and spec.min_value is not None:
             descriptor.floating_point_range = [
@@ -46,7 +60,25 @@ def declare_settings(node: Node, schema: Iterable[SettingSpec]) -> None:
                     step=0.0,
                 )
             ]
-        node.declare_parameter(spec.name, spec.default, descriptor)
+        try:
+            value = node.declare_parameter(spec.name, spec.default, descriptor).value
+        except ParameterException as err:
+            msg = f'parameter {spec.name}: {err}'
+            raise ParamError(msg) from None
+        check_setting(spec, value)
+
+
+def check_parameters(parameters: Iterable[Parameter], schema: Iterable[SettingSpec]) -> None:
+    """Check proposed values (an on-set callback's list) against ``schema``.
+
+    Raises:
+        ParamError: naming the first parameter whose value is refused.
+    """
+    specs = {spec.name: spec for spec in schema}
+    for parameter in parameters:
+        spec = specs.get(parameter.name)
+        if spec is not None:
+            check_setting(spec, parameter.value)
 
 
 def parameter_values(node: Node, schema: Iterable[SettingSpec]) -> dict[str, Any]:

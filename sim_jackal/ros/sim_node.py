@@ -28,13 +28,13 @@ from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
 from hrbr_fuzzy_nav.control.settings import SettingSpec
-from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError
+from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
 from hrbr_fuzzy_nav.ros.conversions import (
     ns_to_stamp,
     twist_to_command,
     vehicle_state_to_odometry,
 )
-from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
+from hrbr_fuzzy_nav.ros.parameters import check_parameters, declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, stop_on_signals
 from sim_jackal.command_gate import CommandGate
 from sim_jackal.errors import SimJackalError
@@ -106,7 +106,11 @@ class SimNode(Node):
             config_path=str(values['vehicle_config']) or None,
         )
         self.gate = CommandGate(cmd_timeout_s=float(values['cmd_timeout']))
-        self.start_pose = self._start_pose(values)
+        try:
+            self.start_pose = self._start_pose(values)
+        except InputError as err:
+            msg = f'course: {err}'
+            raise type(err)(msg) from None
         self.period_s = 1.0 / float(values['odom_rate'])
         self.odometry_published = 0
         self.commands_received = 0
@@ -147,6 +151,10 @@ class SimNode(Node):
 
         values = dict(self.values)
         values.update({p.name: p.value for p in parameters})
+        try:
+            check_parameters(parameters, SIM_SETTINGS_SCHEMA)
+        except HrbrFuzzyNavError as err:
+            return SetParametersResult(successful=False, reason=str(err))
         try:
             start = self._start_pose(values)
         except HrbrFuzzyNavError as err:

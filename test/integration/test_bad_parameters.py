@@ -7,7 +7,6 @@ the failing nodes are started as one batch and waited for together. At run time
 and a good value accepted. With ``HRBR_RELIABILITY_REPORT=path`` each observation is appended to
 that JSON lines file for ``tools/reliability_report.py``.
 
-Rows that the nodes do not meet yet are non-strict xfails: the nodes are another helper's files.
 """
 
 from __future__ import annotations
@@ -36,10 +35,6 @@ pytestmark = pytest.mark.ros
 
 REPORT_ENV = 'HRBR_RELIABILITY_REPORT'
 RANDOM_BYTES = random.Random(6).randbytes(512)  # noqa: S311 - test data, not crypto
-TRACEBACK_ON_RCLPY_CHECK = (
-    'rclpy raises InvalidParameterValueException/InvalidParameterTypeException from '
-    'declare_parameter, which main() does not catch: traceback, exit 1'
-)
 
 
 @dataclass(frozen=True)
@@ -59,29 +54,21 @@ START_CASES: tuple[StartCase, ...] = (
     StartCase('hrbr_controller', 'course', '{random}', 'course of random bytes'),
     StartCase('hrbr_controller', 'fis_file', '{missing}', 'missing .fis'),
     StartCase('hrbr_controller', 'fis_file', '{random}', '.fis of random bytes'),
-    StartCase(
-        'hrbr_controller', 'linear_velocity', '50.0', 'out of range', TRACEBACK_ON_RCLPY_CHECK
-    ),
-    StartCase('hrbr_controller', 'linear_velocity', '.nan', 'NaN', TRACEBACK_ON_RCLPY_CHECK),
-    StartCase(
-        'hrbr_controller', 'linear_velocity', 'fast', 'text for a number', TRACEBACK_ON_RCLPY_CHECK
-    ),
-    StartCase(
-        'hrbr_controller', 'odom_timeout', '0.0', 'zero where > 0', TRACEBACK_ON_RCLPY_CHECK
-    ),
+    StartCase('hrbr_controller', 'linear_velocity', '50.0', 'out of range'),
+    StartCase('hrbr_controller', 'linear_velocity', '.nan', 'NaN'),
+    StartCase('hrbr_controller', 'linear_velocity', 'fast', 'text for a number'),
+    StartCase('hrbr_controller', 'odom_timeout', '0.0', 'zero where > 0'),
     StartCase('jackal_sim', 'model', 'bogus', 'unknown model'),
     StartCase('jackal_sim', 'course', 'nosuch', 'unknown course'),
     StartCase('jackal_sim', 'vehicle_config', '{missing}', 'missing vehicle config'),
     StartCase('jackal_sim', 'vehicle_config', '{random}', 'vehicle config of random bytes'),
-    StartCase('jackal_sim', 'odom_rate', '0.0', 'zero rate', TRACEBACK_ON_RCLPY_CHECK),
-    StartCase(
-        'jackal_sim', 'real_time_factor', 'fast', 'text for a number', TRACEBACK_ON_RCLPY_CHECK
-    ),
-    StartCase('jackal_sim', 'delay', '.inf', 'infinite delay', TRACEBACK_ON_RCLPY_CHECK),
+    StartCase('jackal_sim', 'odom_rate', '0.0', 'zero rate'),
+    StartCase('jackal_sim', 'real_time_factor', 'fast', 'text for a number'),
+    StartCase('jackal_sim', 'delay', '.inf', 'infinite delay'),
     StartCase('hrbr_evaluator', 'course', 'nosuch', 'unknown course'),
     StartCase('hrbr_evaluator', 'course', '{random}', 'course of random bytes'),
-    StartCase('hrbr_evaluator', 'far_point_k', '2.0', 'out of range', TRACEBACK_ON_RCLPY_CHECK),
-    StartCase('hrbr_evaluator', 'linear_velocity', '0.0', 'zero speed', TRACEBACK_ON_RCLPY_CHECK),
+    StartCase('hrbr_evaluator', 'far_point_k', '2.0', 'out of range'),
+    StartCase('hrbr_evaluator', 'linear_velocity', '0.0', 'zero speed'),
 )
 
 
@@ -210,10 +197,6 @@ def _value(value: object) -> ParameterValue:
     return ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=str(value))
 
 
-TYPE_REASON = (
-    "rclpy checks the type before the node's callback; its reason "
-    "('Wrong parameter type, expected ...') does not name the parameter"
-)
 RUNTIME_CASES: dict[str, tuple[tuple[str, object, str], ...]] = {
     'hrbr_controller': (
         ('law', 'bogus', 'unknown law'),
@@ -299,9 +282,7 @@ def test_bad_parameters_at_run_time_are_refused_naming_the_parameter(
                     'known_failure': '',
                 }
             )
-            known = TYPE_REASON if reason.startswith('Wrong parameter type') else ''
-            report_rows[-1]['known_failure'] = known
-            if ok or (name not in reason and not known):
+            if ok or name not in reason:
                 failures.append(f'{node} {name}={raw!r}: successful={ok}, reason={reason!r}')
         if node in GOOD_VALUES:
             name, good = GOOD_VALUES[node]
