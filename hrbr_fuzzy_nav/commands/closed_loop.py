@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 import sys
 
+from hrbr_fuzzy_nav.commands.outputs import check_output_dir
 from hrbr_fuzzy_nav.errors import InputError, ParamError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
@@ -94,12 +95,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         msg = f'--domain-id: must be in [0, {MAX_DOMAIN_ID}], got {args.domain_id}'
         raise InputError(msg)
     if args.out is not None:
-        folder: Path = args.out
-        while not folder.exists() and folder != folder.parent:
-            folder = folder.parent
-        if folder.exists() and not folder.is_dir():
-            msg = f'{args.out}: --out: {folder} is not a directory'
-            raise InputError(msg)
+        check_output_dir(args.out, '--out')
     load_course(args.course)
 
 

@@ -10,10 +10,12 @@ figures, with the investigation variants.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 from pathlib import Path
 import sys
 
+from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
@@ -113,12 +115,15 @@ def compare_command(args: argparse.Namespace) -> int:
     if args.jobs is not None and args.jobs < 1:
         msg = f'--jobs: must be >= 1, got {args.jobs}'
         raise InputError(msg)
-    if not (args.rate > 0.0):
-        msg = f'--rate: must be > 0, got {args.rate}'
+    if not (math.isfinite(args.rate) and args.rate > 0.0):
+        msg = f'--rate: must be a finite number > 0, got {args.rate}'
         raise InputError(msg)
-    if args.delay is not None and not (args.delay >= 0.0):
-        msg = f'--delay: must be >= 0, got {args.delay}'
+    if args.delay is not None and not (math.isfinite(args.delay) and args.delay >= 0.0):
+        msg = f'--delay: must be a finite number >= 0, got {args.delay}'
         raise InputError(msg)
+    check_output_dir(args.out, '--out')
+    if args.docs is not None:
+        check_output_file(args.docs, '--docs', make_parents=True)
     model = args.model or ('kinematic' if args.quick else 'dynamic')
     settings = CompareSettings(
         courses=tuple(str(c) for c in args.courses),

@@ -14,7 +14,7 @@ from hrbr_fuzzy_nav.errors import InputError
 if TYPE_CHECKING:
     from pathlib import Path
 
-__all__ = ['check_output_file']
+__all__ = ['check_output_dir', 'check_output_file']
 
 
 def check_output_file(path: Path, option: str, *, make_parents: bool = False) -> None:
@@ -40,4 +40,20 @@ def check_output_file(path: Path, option: str, *, make_parents: bool = False) ->
         raise InputError(msg)
     if not make_parents and not path.parent.is_dir():
         msg = f'{path}: {option}: directory {path.parent} does not exist'
+        raise InputError(msg)
+
+
+def check_output_dir(path: Path, option: str) -> None:
+    """Check that ``path`` is, or can be created as, a folder.
+
+    Raises:
+        InputError: ``path`` or an existing ancestor is not a folder; the message names the
+            path and option.
+    """
+    ancestor = path
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    if ancestor.exists() and not ancestor.is_dir():
+        what = 'is not a directory' if ancestor == path else f'{ancestor} is not a directory'
+        msg = f'{path}: {option}: {what}'
         raise InputError(msg)

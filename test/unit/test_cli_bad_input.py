@@ -283,13 +283,11 @@ CASES: tuple[Case, ...] = (
         '--out is a file',
         'compare --out existing.yaml --quick --no-sweeps --courses ok.yaml',
         'existing.yaml',
-        known_failure='compare.py: out.mkdir raises FileExistsError (traceback, exit 1)',
     ),
     case(
         '--rate inf',
         'compare --rate inf --out cmp --quick --no-sweeps --courses ok.yaml',
-        'control_rate_hz',
-        known_failure='compare.py: exits 2 but leaves an empty --out folder behind',
+        '--rate',
     ),
 )
 
