@@ -8,12 +8,18 @@ import json
 import math
 from pathlib import Path
 import sys
+from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.commands.outputs import check_output_dir
+from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
 from hrbr_fuzzy_nav.errors import InputError, ParamError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
-__all__ = ['check_arguments', 'register']
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from hrbr_fuzzy_nav.closed_loop import ClosedLoopResult
+
+__all__ = ['check_arguments', 'format_closed_loop_table', 'register']
 
 MAX_DOMAIN_ID = 232
 """The largest ROS_DOMAIN_ID DDS can map to ports (ROS 2 docs: "The domain ID")."""
@@ -28,7 +34,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         'over DDS, wait for the course to finish, and print the evaluator score.',
     )
     parser.add_argument('--course', default='course2_c', help='shipped course name or path')
-    parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy')
+    parser.add_argument(
+        '--law',
+        choices=LAW_NAMES,
+        nargs='+',
+        default=['hrbr_fuzzy'],
+        help='one or more laws, run one after the other (default hrbr_fuzzy)',
+    )
     parser.add_argument('--model', choices=('dynamic', 'kinematic'), default='dynamic')
     pacing = parser.add_mutually_exclusive_group()
     pacing.add_argument(
@@ -58,8 +70,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='new folder for the bag and logs (default runs/<course>_<law>_<t>)',
     )
     parser.add_argument('--domain-id', type=int, default=None, help='ROS_DOMAIN_ID to use')
-    parser.add_argument('--plot', action='store_true', help='evaluator writes score.png')
-    parser.add_argument('--json', action='store_true', help='print one JSON object')
+    parser.add_argument(
+        '--plot',
+        type=Path,
+        default=None,
+        help="write one PNG of every law's run (and score.png beside each bag)",
+    )
+    parser.add_argument(
+        '--json', action='store_true', help='print one JSON object per law, one per line'
+    )
     parser.add_argument('--timeout', type=float, default=1800.0, help='wall-clock limit [s]')
     parser.set_defaults(handler=closed_loop_command)
 
@@ -100,42 +119,94 @@ def check_arguments(args: argparse.Namespace) -> None:
 
 
 def closed_loop_command(args: argparse.Namespace) -> int:
-    """Run ``hrbr-nav closed-loop``."""
+    """Run ``hrbr-nav closed-loop`` for each law, then print (and plot) the scores."""
     from hrbr_fuzzy_nav.closed_loop import run_closed_loop  # noqa: PLC0415
 
     check_arguments(args)
+    if args.plot is not None:
+        check_output_file(args.plot, '--plot', make_parents=True)
+    laws: list[str] = list(dict.fromkeys(args.law))
     out = args.out
     if out is None:
         stamp = datetime.datetime.now(tz=datetime.timezone.utc).strftime('%Y%m%dT%H%M%S')
-        out = Path('runs') / f'{Path(args.course).stem}_{args.law}_{stamp}'
-    result = run_closed_loop(
-        course=args.course,
-        law=args.law,
-        out_dir=out,
-        model=args.model,
-        lockstep=args.rate is None,
-        real_time_factor=0.0 if args.rate is None else args.rate,
-        domain_id=args.domain_id,
-        speed_mps=args.speed,
-        delay_s=args.delay,
-        timeout_s=args.timeout,
-        plot=args.plot,
-        log=None if args.json else sys.stderr,
-    )
-    payload = {
-        **result.score,
-        'bag_path': str(result.bag_path),
-        'exit_codes': dict(result.exit_codes),
-        'wall_time_s': result.wall_time_s,
-        'model': args.model,
-    }
-    if args.json:
-        print(json.dumps(payload, sort_keys=True, default=str))
-        return 0
-    s = result.score
-    print(f'course {s.get("course")}  law {s.get("law")}  model {args.model}  (3 processes)')
-    for key in ('completed', 'rmse_m', 'max_error_m', 'cct_s', 'completion_time_s'):
-        print(f'  {key:20s} {s.get(key)}')
-    print(f'  bag                  {result.bag_path}')
-    print(f'  wall time            {result.wall_time_s:.1f} s')
+        out = Path('runs') / f'{Path(args.course).stem}_{"_".join(laws)}_{stamp}'
+    results = []
+    for law in laws:
+        result = run_closed_loop(
+            course=args.course,
+            law=law,
+            out_dir=out if len(laws) == 1 else out / law,
+            model=args.model,
+            lockstep=args.rate is None,
+            real_time_factor=0.0 if args.rate is None else args.rate,
+            domain_id=args.domain_id,
+            speed_mps=args.speed,
+            delay_s=args.delay,
+            timeout_s=args.timeout,
+            plot=args.plot is not None,
+            log=None if args.json else sys.stderr,
+        )
+        results.append(result)
+        if args.json:
+            payload = {
+                **result.score,
+                'bag_path': str(result.bag_path),
+                'exit_codes': dict(result.exit_codes),
+                'wall_time_s': result.wall_time_s,
+                'model': args.model,
+            }
+            print(json.dumps(payload, sort_keys=True, default=str))
+    if args.plot is not None:
+        _plot(args.course, results, args.plot, model=args.model)
+    if not args.json:
+        print(format_closed_loop_table(args.course, args.model, results))
+        if args.plot is not None:
+            print(f'plot: {args.plot}')
     return 0
+
+
+def format_closed_loop_table(course: str, model: str, results: Sequence[ClosedLoopResult]) -> str:
+    """Each law's paper metrics, with the paper's simulated numbers when the course is its own."""
+    from hrbr_fuzzy_nav.paper import COURSE_NUMBERS, TABLE_10  # noqa: PLC0415
+
+    name = Path(course).stem
+    paper = TABLE_10.get((COURSE_NUMBERS[name], 'sim')) if name in COURSE_NUMBERS else None
+    lines = [
+        f'course {name}, {model} model, simulator + controller + evaluator as 3 processes',
+        f'{"law":14s} {"done":5s} {"RMSE m":>8s} {"max m":>8s} {"CCT s":>8s}'
+        + ('   paper sim RMSE / max / CCT' if paper else ''),
+    ]
+    for r in results:
+        s = r.score
+        law = str(s.get('law'))
+        row = (
+            f'{law:14s} {"yes" if s.get("completed") else "no":5s} '
+            f'{_number(s.get("rmse_m"))} {_number(s.get("max_error_m"))} {_number(s.get("cct_s"))}'
+        )
+        if paper and law in paper:
+            p = paper[law]
+            row += f'   {p.rmse_m:.4f} / {p.max_error_m:.4f} / {p.cct_s}'
+        lines.append(row)
+    lines.extend(f'  bag {r.bag_path} ({r.wall_time_s:.1f} s wall)' for r in results)
+    return '\n'.join(lines)
+
+
+def _number(value: object) -> str:
+    return f'{value:8.4f}' if isinstance(value, float) else f'{value!s:>8s}'
+
+
+def _plot(course: str, results: Sequence[ClosedLoopResult], out_path: Path, *, model: str) -> None:
+    from hrbr_fuzzy_nav.evaluation.replay import plot_run, read_bag  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
+
+    loaded = load_course(course)
+    runs = [
+        plot_run(
+            read_bag(r.bag_path),
+            label=f'{r.score.get("law")} (RMSE {_number(r.score.get("rmse_m")).strip()} m)',
+        )
+        for r in results
+    ]
+    out_path.parent.mkdir(parents=True, exist_ok=True)
+    plot_runs(loaded, runs, out_path, title=f'{loaded.name}: {model} model, 3 processes over DDS')

@@ -133,3 +133,36 @@ def test_the_bag_holds_every_message_the_nodes_published(
     assert data.counts['/odometry/filtered'] == published_odom
     assert data.counts['/cmd_vel'] == published_cmd
     assert published_odom > 100
+
+
+def test_closed_loop_cli_runs_each_law_and_plots_them_together(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from hrbr_fuzzy_nav.cli import main
+
+    plot = tmp_path / 'both.png'
+    code = main(
+        [
+            'closed-loop',
+            '--course',
+            'course1_figure8',
+            '--law',
+            'hrbr_fuzzy',
+            'pure_pursuit',
+            '--model',
+            'kinematic',
+            '--out',
+            str(tmp_path / 'runs'),
+            '--plot',
+            str(plot),
+        ]
+    )
+    assert code == 0
+    out = capsys.readouterr().out
+    assert 'paper sim RMSE / max / CCT' in out
+    assert '0.0828 / 0.2385 / 9.679' in out  # Table 10, course 1, HRBR fuzzy (PAPER.md §7)
+    assert '0.1074 / 0.2561 / 9.8601' in out  # pure pursuit
+    for law in ('hrbr_fuzzy', 'pure_pursuit'):
+        assert (tmp_path / 'runs' / law / 'bag' / 'score.json').is_file()
+        assert (tmp_path / 'runs' / law / 'bag' / 'score.png').is_file()
+    assert plot.read_bytes().startswith(b'\x89PNG')
