@@ -29,7 +29,7 @@ import numpy as np
 
 from hrbr_fuzzy_nav import __version__
 from hrbr_fuzzy_nav.errors import InputError
-from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
+from hrbr_fuzzy_nav.experiment import RunSpec, execute_run, result_plot_run
 from hrbr_fuzzy_nav.paper import (
     COURSE_NUMBERS,
     FAR_POINT_K_VALUES,
@@ -1018,16 +1018,7 @@ def write_figures(
         if not runs:
             continue
         course = load_course(course_name)
-        plot_runs = [
-            PlotRun(
-                label=f'{r.law} (RMSE {r.score.rmse_m:.3f} m)',
-                x_m=r.column('x_m'),
-                y_m=r.column('y_m'),
-                t_s=r.column('t_s'),
-                angular_vel=r.column('omega_cmd'),
-            )
-            for r in runs
-        ]
+        plot_runs = [result_plot_run(r) for r in runs]
         name = f'{course.name}.png'
         plot_comparison(
             course,
@@ -1042,13 +1033,7 @@ def write_figures(
 
     def group_runs(group: str, label: str) -> list[PlotRun]:
         return [
-            PlotRun(
-                label=label.format(spec=j.spec, rmse=r.score.rmse_m),
-                x_m=r.column('x_m'),
-                y_m=r.column('y_m'),
-                t_s=r.column('t_s'),
-                angular_vel=r.column('omega_cmd'),
-            )
+            result_plot_run(r, label=label.format(spec=j.spec, rmse=r.score.rmse_m))
             for j, r in pairs
             if j.group == group
         ]

@@ -16,9 +16,10 @@ if TYPE_CHECKING:
     import argparse
     from collections.abc import Callable, Sequence
 
+    from hrbr_fuzzy_nav.plotting import PlotRun
     from hrbr_fuzzy_nav.runner import RunResult
 
-__all__ = ['RunSpec', 'execute_run', 'plot_results']
+__all__ = ['RunSpec', 'execute_run', 'plot_results', 'result_plot_run']
 
 
 @dataclass(frozen=True)
@@ -148,21 +149,29 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         return run(progress)
 
 
+def result_plot_run(result: RunResult, *, label: str | None = None) -> PlotRun:
+    """Return a run's trajectory and commanded ω as a plot record (label: law and RMSE)."""
+    from hrbr_fuzzy_nav.plotting import PlotRun  # noqa: PLC0415
+
+    return PlotRun(
+        label=label if label is not None else f'{result.law} (RMSE {result.score.rmse_m:.3f} m)',
+        x_m=result.column('x_m'),
+        y_m=result.column('y_m'),
+        t_s=result.column('t_s'),
+        angular_vel=result.column('omega_cmd'),
+    )
+
+
 def plot_results(course_name: str, results: Sequence[RunResult], out_path: Path) -> None:
     """Draw the course, each run's trajectory and ω(t) into one PNG."""
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.plotting import PlotRun, plot_runs  # noqa: PLC0415
+    from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
     course = load_course(course_name)
-    runs = [
-        PlotRun(
-            label=f'{r.law} (RMSE {r.score.rmse_m:.3f} m)',
-            x_m=r.column('x_m'),
-            y_m=r.column('y_m'),
-            t_s=r.column('t_s'),
-            angular_vel=r.column('omega_cmd'),
-        )
-        for r in results
-    ]
     models = sorted({r.model for r in results})
-    plot_runs(course, runs, out_path, title=f'{course.name} — {", ".join(models)} model')
+    plot_runs(
+        course,
+        [result_plot_run(r) for r in results],
+        out_path,
+        title=f'{course.name} — {", ".join(models)} model',
+    )
