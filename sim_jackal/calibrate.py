@@ -46,6 +46,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
 from sim_jackal.errors import SimConfigError
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
 
@@ -267,11 +268,6 @@ def fitted_fields(params: KinematicParams) -> tuple[str, ...]:
     return tuple(name for name in FIT_FIELDS if name != unused)
 
 
-def _wrap(angle_rad: FloatArray) -> FloatArray:
-    """Wrap angles to [−π, π) (numpy; the scalar helpers live in the model modules)."""
-    return np.asarray(np.remainder(angle_rad + math.pi, 2.0 * math.pi) - math.pi)
-
-
 def protocol_schedule(
     protocol: Sequence[StepCommand], *, period_s: float = ODOMETRY_PERIOD_S
 ) -> tuple[CommandSchedule, FloatArray]:
@@ -420,7 +416,7 @@ def pose_rates(t_s: FloatArray, x_m: FloatArray, y_m: FloatArray, yaw_rad: Float
     """
     dt_s = np.diff(t_s)
     keep = dt_s > 0.0
-    dyaw = _wrap(np.diff(yaw_rad))
+    dyaw = wrap_to_pi(np.diff(yaw_rad))
     yaw_mid = yaw_rad[:-1] + 0.5 * dyaw
     forward_m = np.diff(x_m) * np.cos(yaw_mid) + np.diff(y_m) * np.sin(yaw_mid)
     return Response(

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
 from sim_jackal import dynamics
 from sim_jackal.base import VehicleState
 from sim_jackal.contact import GroundContact
@@ -33,12 +34,6 @@ if TYPE_CHECKING:
     from sim_jackal.terrain import Terrain
 
 __all__ = ['DynamicJackal', 'static_equilibrium']
-
-
-def _wrap(angle_rad: float) -> float:
-    """Wrap an angle to (−π, π]."""
-    wrapped = math.remainder(angle_rad, 2.0 * math.pi)
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 def static_equilibrium(
@@ -342,7 +337,7 @@ class DynamicJackal:
             t_s=self._t_s,
             x_m=q[0],
             y_m=q[1],
-            yaw_rad=_wrap(yaw),
+            yaw_rad=wrap_to_pi(yaw),
             v_mps=v[0],
             omega_radps=yaw_rate,
             v_lateral_mps=v[1],

@@ -64,6 +64,7 @@ from dataclasses import dataclass, fields
 import math
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
 from sim_jackal.base import VehicleState
 from sim_jackal.delay import CommandDelay
 from sim_jackal.drive import command_to_rim_speeds
@@ -84,12 +85,6 @@ _DRIVE = JackalParams()
 
 _FLAGS = ('use_wheel_saturation',)
 """The boolean fields of :class:`KinematicParams`; every other field is a number."""
-
-
-def _wrap(angle_rad: float) -> float:
-    """Wrap an angle to (−π, π]."""
-    wrapped = math.remainder(angle_rad, 2.0 * math.pi)
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 @dataclass(frozen=True, slots=True)
@@ -424,7 +419,7 @@ class KinematicJackal:
             t_s=self._t_s,
             x_m=self._x_m,
             y_m=self._y_m,
-            yaw_rad=_wrap(self._yaw_rad),
+            yaw_rad=wrap_to_pi(self._yaw_rad),
             v_mps=self._v_mps,
             omega_radps=self._omega_radps,
         )
