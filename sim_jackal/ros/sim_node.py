@@ -90,6 +90,13 @@ SIM_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
 )
 
 
+ODOMETRY_COVARIANCE: tuple[float, ...] = tuple(
+    1e-6 if row == col else 0.0 for row in range(6) for col in range(6)
+)
+"""The simulator's odometry is exact; a small diagonal (1 mm, 1 mrad standard deviation) keeps
+consumers that invert the covariance (an EKF) finite."""
+
+
 class SimNode(Node):
     """The simulator node (module docstring)."""
 
@@ -198,6 +205,8 @@ class SimNode(Node):
                 stamp_ns=stamp_ns,
                 frame_id=str(self.values['odom_frame_id']),
                 child_frame_id=str(self.values['base_frame_id']),
+                pose_covariance=ODOMETRY_COVARIANCE,
+                twist_covariance=ODOMETRY_COVARIANCE,
             )
         )
         self.odometry_published += 1

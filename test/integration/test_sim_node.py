@@ -53,6 +53,8 @@ def test_real_time_odometry_rate_and_command_response(ros_graph: RosGraph) -> No
     assert max(abs(step - 0.02) for step in steps) < 1e-6, 'stamps are 20 ms of sim time apart'
     assert got[-1].header.frame_id == 'odom'
     assert got[-1].child_frame_id == 'base_link'
+    for covariance in (got[-1].pose.covariance, got[-1].twist.covariance):
+        assert [covariance[7 * i] for i in range(6)] == [1e-6] * 6  # the diagonal
     pub = ros_graph.node.create_publisher(Twist, 'cmd_vel', 10)
     deadline = time.monotonic() + 1.5
     while time.monotonic() < deadline:
