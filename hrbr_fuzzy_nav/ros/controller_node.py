@@ -9,6 +9,7 @@ supervisor, publish. Topics (relative, so a namespace and remapping apply):
   ``~/errors`` (std_msgs/Float64MultiArray: dist_err_line, theta_far, theta_near,
   theta_lookahead, dist_err_target, segment, unsaturated ω), ``~/fired_rules``
   (std_msgs/Int32MultiArray), ``~/status`` (std_msgs/String holding JSON, transient local)
+* service ``~/reset`` (std_srvs/Trigger): restart the course (``Supervisor.reset``)
 
 The robot is told to stop (a zero command, several times) when the course is complete, when
 odometry is stale or unusable, and on SIGINT/SIGTERM.
@@ -30,6 +31,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64MultiArray, Int32MultiArray, String
+from std_srvs.srv import Trigger
 
 from hrbr_fuzzy_nav.control.settings import (
     CONTROLLER_SETTINGS_SCHEMA,
@@ -87,6 +89,7 @@ class ControllerNode(Node):
         self.odometry_received = 0
         self._last_log_s: dict[str, float] = {}
         self._diagnostics_slot = -1
+        self._status = Status.WAITING
 
         stamped = self.settings.cmd_vel_stamped
         self._cmd_pub = self.create_publisher(
@@ -102,6 +105,7 @@ class ControllerNode(Node):
         )
         self._timer: Timer | None = None
         self._configure_timers()
+        self.create_service(Trigger, '~/reset', self._on_reset)
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
         self._publish_course()
@@ -157,6 +161,25 @@ class ControllerNode(Node):
         else:  # per-message control; a watchdog still stops a robot whose odometry went silent
             period = min(0.05, self.settings.odom_timeout / 4.0)
             self._timer = self.create_timer(period, self._on_watchdog, clock=self._steady)
+
+    # -- services ---------------------------------------------------------------------
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:  # noqa: ARG002
+        """Restart the course: the supervisor forgets the pose, the last stamp and completion.
+
+        A robot being tracked is stopped first. In every other state the stop went out when the
+        state was entered, so nothing is sent: a lockstep simulator takes every command as the
+        answer to its last odometry message, and an extra one would advance it
+        (``test/integration/test_back_to_back.py``).
+        """
+        if self._status is Status.RUNNING:
+            self._send_stop()
+        self.supervisor.reset()
+        self._publish_course()
+        self._publish_status(Status.WAITING, 'reset: waiting for odometry')
+        self.get_logger().info(f'reset: course {self.course.name} restarted')
+        response.success = True
+        response.message = f'course {self.course.name} restarted'
+        return response
 
     # -- callbacks --------------------------------------------------------------------
     def _on_odometry(self, msg: Odometry) -> None:
@@ -275,6 +298,7 @@ class ControllerNode(Node):
         )
 
     def _publish_status(self, status: Status, reason: str) -> None:
+        self._status = status
         self._status_pub.publish(
             String(
                 data=json.dumps(
