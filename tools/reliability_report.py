@@ -1,15 +1,26 @@
-r"""Render the observed bad-input rows of the test run into ``docs/reliability.md``.
+r"""Render the reliability observations of a test run into ``docs/reliability.md``.
 
-Usage (the rows come from the tests, run with ``HRBR_RELIABILITY_REPORT`` set)::
+The tests append one JSON line per observation to the file named by ``HRBR_RELIABILITY_REPORT``
+(with :func:`record`, or the same format written directly); this script renders those lines::
 
     rm -f /tmp/rows.jsonl
+    cat /proc/loadavg > /tmp/load.txt
     HRBR_RELIABILITY_REPORT=/tmp/rows.jsonl .venv/bin/pytest -p no:cacheprovider \\
-        test/unit/test_cli_bad_input.py test/integration/test_bad_parameters.py
-    .venv/bin/python tools/reliability_report.py /tmp/rows.jsonl -o docs/reliability.md
+        test/unit/test_cli_bad_input.py test/integration/test_bad_parameters.py \\
+        test/integration/test_faults.py test/integration/test_soak.py \\
+        test/integration/test_back_to_back.py
+    .venv/bin/python tools/reliability_report.py /tmp/rows.jsonl -o docs/reliability.md \\
+        --load "$(cat /tmp/load.txt) / $(cat /proc/loadavg)"
 
-Each JSON line has ``group`` (``cli``, ``node-start``, ``node-runtime``), ``command``, ``what``,
-``argv``, ``exit_code``, ``stderr`` and ``known_failure``. Temporary paths are shortened to
-their file names.
+Every line has a ``group``:
+
+* ``cli``, ``node-start``, ``node-runtime`` (section *Bad input*): ``command``, ``what``,
+  ``argv``, ``exit_code``, ``stderr`` and ``known_failure``;
+* ``fault`` (section *Faults across processes*): ``fault`` (what was done) and the measured
+  fields, named with unit suffixes (``time_to_rest_s``, ``commands_in_bag``, ...);
+* ``long-run`` (section *Long runs*): ``test`` (``soak``, ``back-to-back``) and its numbers.
+
+Temporary paths are shortened to their file names.
 """
 
 from __future__ import annotations
@@ -17,6 +28,8 @@ from __future__ import annotations
 import argparse
 from collections import defaultdict
 import json
+import math
+import os
 from pathlib import Path
 import re
 import sys
@@ -42,6 +55,8 @@ GROUPS = {
         'Required: refused, with a reason naming the parameter; the node keeps running.',
     ),
 }
+REPORT_ENV = 'HRBR_RELIABILITY_REPORT'
+"""The environment variable naming the JSON lines file the tests append to."""
 _TMP = re.compile(r'/tmp/[^\s:\'"]*/')  # noqa: S108 - shortens paths, creates nothing
 
 
@@ -55,19 +70,71 @@ def _verdict(row: dict[str, object]) -> str:
     return 'ok'
 
 
-def render(rows: list[dict[str, object]]) -> str:
-    """Return the Markdown ``Bad input`` section of ``docs/reliability.md``."""
-    by_group: dict[str, list[dict[str, object]]] = defaultdict(list)
-    for row in rows:
-        by_group[str(row['group'])].append(row)
+def record(group: str, **fields: object) -> None:
+    """Append one observation ``{'group': group, **fields}`` to the ``REPORT_ENV`` file.
+
+    Nothing is written when the variable is unset (a plain test run). Values that JSON cannot
+    hold (paths, NaN) are written as text / ``null``.
+
+    Args:
+        group: the report section's group (module docstring).
+        **fields: the observation.
+    """
+    target = os.environ.get(REPORT_ENV)
+    if not target:
+        return
+    row = {'group': group, **fields}
+    line = json.dumps(_json_ready(row), sort_keys=True, default=str)
+    with Path(target).open('a', encoding='utf-8') as stream:
+        stream.write(line + '\n')
+
+
+def _json_ready(value: object) -> object:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {str(k): _json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_ready(v) for v in value]
+    return value
+
+
+_UNITS = (
+    ('_kib', 'KiB'),
+    ('_mib', 'MiB'),
+    ('_ms', 'ms'),
+    ('_hz', 'Hz'),
+    ('_s', 's'),
+    ('_m', 'm'),
+)
+
+
+def _number(value: object) -> str:
+    if isinstance(value, bool):
+        return 'yes' if value else 'no'
+    if isinstance(value, float):
+        return f'{value:.6g}' if abs(value) < 1e-3 or abs(value) >= 1e4 else f'{value:.3f}'
+    if value is None:
+        return 'n/a'
+    if isinstance(value, dict):
+        return ', '.join(f'{k} {_number(v)}' for k, v in value.items())
+    if isinstance(value, list):
+        return ', '.join(_number(v) for v in value)
+    return _clean(str(value))
+
+
+def _field(key: str, value: object) -> str:
+    """``time_to_rest_s`` = 0.61 → ``time to rest 0.610 s``."""
+    for suffix, unit in _UNITS:
+        if key.endswith(suffix):
+            return f'{key[: -len(suffix)].replace("_", " ")} {_number(value)} {unit}'
+    return f'{key.replace("_", " ")} {_number(value)}'
+
+
+def _bad_input(by_group: dict[str, list[dict[str, object]]]) -> list[str]:
+    rows = [row for group in GROUPS for row in by_group.get(group, [])]
     failing = sum(1 for row in rows if row.get('known_failure'))
     lines = [
-        '# Reliability',
-        '',
-        'What the package does with faults and bad input (issue 6), as observed by the tests. '
-        'Generated by `tools/reliability_report.py` from a test run (see its docstring); do not '
-        'edit the tables by hand.',
-        '',
         '## Bad input',
         '',
         f'{len(rows)} inputs tried; {len(rows) - failing} behave as required, {failing} do not '
@@ -90,6 +157,132 @@ def render(rows: list[dict[str, object]]) -> str:
                 f'| {row["exit_code"]} | {_clean(str(row["stderr"]))} | {_verdict(row)} |'
             )
         lines.append('')
+    return lines
+
+
+def _faults(rows: list[dict[str, object]]) -> list[str]:
+    lines = [
+        '## Faults across processes',
+        '',
+        'Each row is one test of `test/integration/test_faults.py`: real `jackal_sim`, '
+        '`hrbr_controller` and `hrbr_evaluator` processes over DDS, the fault injected by the '
+        'test (a signal, a restart, a hand-made odometry stream), and what the test measured. '
+        "A row is written after the test's assertions passed, so a fault that failed its test "
+        'has no row here (the test run lists it).',
+        '',
+    ]
+    if not rows:
+        return [*lines, 'No fault observations in this run.', '']
+    lines += ['| fault | observed |', '|---|---|']
+    for row in rows:
+        observed = '; '.join(
+            _field(key, value) for key, value in row.items() if key not in ('group', 'fault')
+        )
+        lines.append(f'| {_clean(str(row["fault"]))} | {observed} |')
+    return [*lines, '']
+
+
+def _soak(row: dict[str, object]) -> list[str]:
+    verdict = 'passed' if row.get('passed') else 'FAILED'
+    lines = [
+        '### Soak: 1 kHz odometry into the controller',
+        '',
+        f'`test/integration/test_soak.py`: {_number(row.get("duration_s"))} s of odometry at '
+        f'{_number(row.get("rate_hz"))} Hz from the test process into one `hrbr_controller` in '
+        f'per-message mode. The test **{verdict}**.',
+        '',
+        '| measure | observed | required |',
+        '|---|---|---|',
+        f'| odometry messages answered | {row.get("answered")} of {row.get("count")} | all |',
+        f'| p99 latency, first {_number(row.get("window_s"))} s | '
+        f'{_number(row.get("p99_first_ms"))} ms | |',
+        f'| p99 latency, last {_number(row.get("window_s"))} s | '
+        f'{_number(row.get("p99_last_ms"))} ms | ≤ {_number(row.get("max_p99_growth"))} x '
+        'the first |',
+        f'| controller VmRSS after 5 s → at the end | {_number(row.get("rss_after_5s_kib"))} → '
+        f'{_number(row.get("rss_end_kib"))} KiB (growth {_number(row.get("rss_growth_kib"))} '
+        f'KiB) | growth < {_number(row.get("max_rss_growth_kib"))} KiB |',
+        f'| publisher rate achieved | {_number(row.get("achieved_hz"))} Hz | |',
+        f'| publisher lag behind schedule | p99 {_number(row.get("publish_lag_p99_ms"))} ms, '
+        f'max {_number(row.get("publish_lag_max_ms"))} ms | |',
+        f'| machine load (`/proc/loadavg`) at start / end | {row.get("loadavg_start")} / '
+        f'{row.get("loadavg_end")} | |',
+        '',
+    ]
+    failures = row.get('failures') or []
+    if isinstance(failures, list) and failures:
+        lines += ['Failed checks:', '', *[f'- {_clean(str(f))}' for f in failures], '']
+    return lines
+
+
+def _back_to_back(row: dict[str, object]) -> list[str]:
+    runs = row.get('runs')
+    runs = runs if isinstance(runs, list) else []
+    local = row.get('in_process')
+    local = local if isinstance(local, dict) else {}
+    keys = ('rmse_m', 'max_error_m', 'cct_s', 'n_scored')
+    identical = 'identical' if row.get('identical') else '**not identical**'
+    lines = [
+        '### Back-to-back runs in one simulator',
+        '',
+        f'`test/integration/test_back_to_back.py`: {len(runs)} lockstep runs of '
+        f'`{row.get("course")}` ({row.get("law")}, {row.get("model")} model) in one '
+        '`jackal_sim` and one `hrbr_controller`, both reset through their `~/reset` services '
+        'between runs, with a fresh `hrbr_evaluator` (bag and `score.json`) per run. The ten '
+        f'scores are {identical} (exact equality). Values printed with all their digits.',
+        '',
+        '| run | ' + ' | '.join(keys) + ' | completed | wall time |',
+        '|---|' + '---|' * (len(keys) + 2),
+    ]
+    for number, run in enumerate(runs, start=1):
+        if not isinstance(run, dict):
+            continue
+        cells = ' | '.join(repr(run.get(key)) for key in keys)
+        lines.append(
+            f'| {number} | {cells} | {_number(run.get("completed"))} | '
+            f'{_number(run.get("wall_s"))} s |'
+        )
+    lines.append(
+        '| in process (`execute_run`) | ' + ' | '.join(repr(local.get(k)) for k in keys) + ' | | |'
+    )
+    return [*lines, '']
+
+
+def _long_runs(rows: list[dict[str, object]], load: str) -> list[str]:
+    lines = ['## Long runs', '']
+    if load:
+        lines += [f'Machine load (`/proc/loadavg`) before / after the test run: {load}.', '']
+    if not rows:
+        return [*lines, 'No long-run observations in this run.', '']
+    for row in rows:
+        if row.get('test') == 'soak':
+            lines += _soak(row)
+        elif row.get('test') == 'back-to-back':
+            lines += _back_to_back(row)
+    return lines
+
+
+def render(rows: list[dict[str, object]], *, load: str = '') -> str:
+    """Return ``docs/reliability.md``: bad input, faults across processes, long runs.
+
+    Args:
+        rows: the observations (module docstring).
+        load: the machine load to state in *Long runs* (empty: not stated).
+    """
+    by_group: dict[str, list[dict[str, object]]] = defaultdict(list)
+    for row in rows:
+        by_group[str(row['group'])].append(row)
+    lines = [
+        '# Reliability',
+        '',
+        'What the package does with faults, bad input and long runs (issue 6), as observed by '
+        'the tests. Generated by `tools/reliability_report.py` from a test run (see its '
+        'docstring); do not edit the tables by hand.',
+        '',
+        *_faults(by_group.get('fault', [])),
+        *_bad_input(by_group),
+        *_long_runs(by_group.get('long-run', []), load),
+    ]
     return '\n'.join(lines).rstrip() + '\n'
 
 
@@ -98,6 +291,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('rows', type=Path, nargs='+', help='JSON lines files from the tests')
     parser.add_argument('-o', '--out', type=Path, default=Path('docs/reliability.md'))
+    parser.add_argument('--load', default='', help='machine load to state (/proc/loadavg)')
     args = parser.parse_args(argv)
     rows: list[dict[str, object]] = []
     for path in args.rows:
@@ -115,7 +309,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f'error: {path}:{number}: not JSON: {err.msg}', file=sys.stderr)
                 return 2
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(render(rows), encoding='utf-8')
+    args.out.write_text(render(rows, load=args.load), encoding='utf-8')
     print(f'wrote {args.out} ({len(rows)} rows)', file=sys.stderr)
     return 0
 

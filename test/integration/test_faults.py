@@ -1,17 +1,18 @@
 """Faults across processes (issue 6 §1): the robot always stops, nothing recorded is lost.
 
 Each test records what it measured (time to stop, messages kept) with :func:`observe`; with
-``HRBR_RELIABILITY_REPORT=<dir>`` set the observations are written there as JSON and
-``tools/reliability_report.py`` turns them into ``docs/reliability.md``.
+``HRBR_RELIABILITY_REPORT=<file>`` set each observation is appended to that JSON lines file
+(group ``fault``, as the other reliability tests do) and ``tools/reliability_report.py`` turns
+them into ``docs/reliability.md``.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import os
 from pathlib import Path
 import signal
+import sys
 import time
 from typing import TYPE_CHECKING, Any
 
@@ -25,6 +26,9 @@ from std_msgs.msg import Float64MultiArray, String
 
 from hrbr_fuzzy_nav.evaluation.replay import read_bag
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the checkout, for tools/
+from tools.reliability_report import record
+
 if TYPE_CHECKING:
     from test.integration.conftest import RosGraph
 
@@ -36,16 +40,8 @@ LATCHED = QoSProfile(
 
 
 def observe(fault: str, **observed: Any) -> None:  # noqa: ANN401 - JSON values
-    """Record what a fault test measured (written only when a report is asked for)."""
-    folder = os.environ.get('HRBR_RELIABILITY_REPORT')
-    if not folder:
-        return
-    path = Path(folder)
-    path.mkdir(parents=True, exist_ok=True)
-    name = ''.join(c if c.isalnum() else '_' for c in fault)[:60]
-    (path / f'fault_{name}.json').write_text(
-        json.dumps({'fault': fault, **observed}, indent=2, default=str), encoding='utf-8'
-    )
+    """Record what a fault test measured (one ``fault`` line for ``docs/reliability.md``)."""
+    record('fault', fault=fault, **observed)
 
 
 class Watch:

@@ -8,6 +8,9 @@ the controller's own core). Asserted, with the measured numbers in every message
 * no message dropped by the controller: every odometry message is answered by its command;
 * no latency growth: the p99 latency of the last 10 s is within 2x that of the first 10 s;
 * memory growth under 5 MB: the controller's VmRSS after 5 s vs at the end.
+
+The numbers (and the machine load) are recorded for ``docs/reliability.md`` (group
+``long-run``, ``HRBR_RELIABILITY_REPORT``) before the verdict, so a failing run is reported too.
 """
 
 from __future__ import annotations
@@ -22,10 +25,12 @@ import pytest
 from hrbr_fuzzy_nav.control.settings import ControllerSettings
 from hrbr_fuzzy_nav.geometry.course import load_course
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the checkout, for bench/
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the checkout: bench/, tools/
 from bench import loop_latency
+from tools.reliability_report import record
 
 if TYPE_CHECKING:
+    from hrbr_fuzzy_nav.types import FloatArray
     from test.integration.conftest import RosGraph
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -45,6 +50,16 @@ def vm_rss_kib(pid: int) -> int:
             return int(line.split()[1])
     msg = f'/proc/{pid}/status: no VmRSS line'
     raise AssertionError(msg)
+
+
+def _p99(values_ms: FloatArray) -> float:
+    """Return the 99th percentile [ms], NaN for no values (every message of a window lost)."""
+    return float(np.percentile(values_ms, 99)) if values_ms.size else float('nan')
+
+
+def _loadavg() -> str:
+    """Return the 1/5/15-minute load averages of ``/proc/loadavg``."""
+    return ' '.join(Path('/proc/loadavg').read_text(encoding='utf-8').split()[:3])
 
 
 def test_controller_keeps_up_with_1khz_odometry_for_60_s(ros_graph: RosGraph) -> None:
@@ -76,6 +91,7 @@ def test_controller_keeps_up_with_1khz_odometry_for_60_s(ros_graph: RosGraph) ->
         if k == sample_at:
             rss_kib['after_5s'] = vm_rss_kib(pid)
 
+    load_start = _loadavg()
     probe = loop_latency.Probe(ros_graph.domain_id)
     try:
         probe.wait_connected('controller')
@@ -90,29 +106,57 @@ def test_controller_keeps_up_with_1khz_odometry_for_60_s(ros_graph: RosGraph) ->
     expected = loop_latency.expected_commands([poses], [sent_ns], settings)[0]
     index, latency_ns = loop_latency.matched_latencies(sent_ns, received, expected)
     answered = len(index)
+    window = round(RATE_HZ * WINDOW_S)
+    latency_ms = latency_ns * 1e-6
+    first = _p99(latency_ms[index < window])
+    last = _p99(latency_ms[index >= count - window])
+    growth_kib = rss_kib['end'] - rss_kib['after_5s']
     publisher = (
         f'publisher: {achieved_hz:.1f} Hz achieved, lag behind schedule p99 '
         f'{np.percentile(lag_ms, 99):.2f} ms, max {np.max(lag_ms):.2f} ms'
     )
-    assert answered == count, (
-        f'{count - answered} of {count} odometry messages not answered '
-        f'({len(received)} commands received; {publisher})'
+    failures: list[str] = []
+    if answered != count:
+        failures.append(
+            f'{count - answered} of {count} odometry messages not answered '
+            f'({len(received)} commands received; {publisher})'
+        )
+    if not last <= MAX_P99_GROWTH * first:
+        failures.append(
+            f'p99 latency grew: last {WINDOW_S:g} s {last:.3f} ms vs first {WINDOW_S:g} s '
+            f'{first:.3f} ms (x{last / first:.2f} > x{MAX_P99_GROWTH:g}; {publisher})'
+        )
+    if not growth_kib < MAX_RSS_GROWTH_KIB:
+        failures.append(
+            f'controller VmRSS grew {growth_kib / 1024:.2f} MiB between 5 s '
+            f'({rss_kib["after_5s"] / 1024:.1f} MiB) and the end '
+            f'({rss_kib["end"] / 1024:.1f} MiB)'
+        )
+    # Recorded before the verdict, so a failing run's numbers reach the report too.
+    record(
+        'long-run',
+        test='soak',
+        rate_hz=RATE_HZ,
+        duration_s=DURATION_S,
+        window_s=WINDOW_S,
+        count=count,
+        answered=answered,
+        p99_first_ms=first,
+        p99_last_ms=last,
+        max_p99_growth=MAX_P99_GROWTH,
+        rss_after_5s_kib=rss_kib['after_5s'],
+        rss_end_kib=rss_kib['end'],
+        rss_growth_kib=growth_kib,
+        max_rss_growth_kib=MAX_RSS_GROWTH_KIB,
+        achieved_hz=achieved_hz,
+        publish_lag_p99_ms=float(np.percentile(lag_ms, 99)),
+        publish_lag_max_ms=float(np.max(lag_ms)),
+        loadavg_start=load_start,
+        loadavg_end=_loadavg(),
+        passed=not failures,
+        failures=failures,
     )
-
-    window = round(RATE_HZ * WINDOW_S)
-    latency_ms = latency_ns * 1e-6
-    first = float(np.percentile(latency_ms[index < window], 99))
-    last = float(np.percentile(latency_ms[index >= count - window], 99))
-    assert last <= MAX_P99_GROWTH * first, (
-        f'p99 latency grew: last {WINDOW_S:g} s {last:.3f} ms vs first {WINDOW_S:g} s '
-        f'{first:.3f} ms (x{last / first:.2f} > x{MAX_P99_GROWTH:g}; {publisher})'
-    )
-
-    growth_kib = rss_kib['end'] - rss_kib['after_5s']
-    assert growth_kib < MAX_RSS_GROWTH_KIB, (
-        f'controller VmRSS grew {growth_kib / 1024:.2f} MiB between 5 s '
-        f'({rss_kib["after_5s"] / 1024:.1f} MiB) and the end ({rss_kib["end"] / 1024:.1f} MiB)'
-    )
+    assert not failures, '; '.join(failures)
     # The numbers of a passing run, for the report (pytest -s shows them).
     print(
         f'soak: {answered}/{count} answered; p99 first {first:.3f} ms, last {last:.3f} ms; '
