@@ -5,12 +5,13 @@ The tests append one JSON line per observation to the file named by ``HRBR_RELIA
 
     rm -f /tmp/rows.jsonl
     cat /proc/loadavg > /tmp/load.txt
-    HRBR_RELIABILITY_REPORT=/tmp/rows.jsonl .venv/bin/pytest -p no:cacheprovider \\
+    HRBR_RELIABILITY_REPORT=/tmp/rows.jsonl .venv/bin/pytest -p no:cacheprovider -ra \\
         test/unit/test_cli_bad_input.py test/integration/test_bad_parameters.py \\
         test/integration/test_faults.py test/integration/test_soak.py \\
-        test/integration/test_back_to_back.py
+        test/integration/test_back_to_back.py | tee /tmp/pytest.txt
     .venv/bin/python tools/reliability_report.py /tmp/rows.jsonl -o docs/reliability.md \\
-        --load "$(cat /tmp/load.txt) / $(cat /proc/loadavg)"
+        --load "$(cut -d' ' -f1-3 /tmp/load.txt) / $(cut -d' ' -f1-3 /proc/loadavg)" \\
+        --pytest-output /tmp/pytest.txt [--note "what the logs of a failure showed"]
 
 Every line has a ``group``:
 
@@ -33,6 +34,10 @@ import os
 from pathlib import Path
 import re
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 GROUPS = {
     'cli': (
@@ -109,11 +114,17 @@ _UNITS = (
 )
 
 
+def _float(value: float) -> str:
+    if value.is_integer() and abs(value) < 1e15:
+        return str(int(value))
+    return f'{value:.6g}' if abs(value) < 1e-3 or abs(value) >= 1e4 else f'{value:.3f}'
+
+
 def _number(value: object) -> str:
     if isinstance(value, bool):
         return 'yes' if value else 'no'
     if isinstance(value, float):
-        return f'{value:.6g}' if abs(value) < 1e-3 or abs(value) >= 1e4 else f'{value:.3f}'
+        return _float(value)
     if value is None:
         return 'n/a'
     if isinstance(value, dict):
@@ -221,37 +232,85 @@ def _back_to_back(row: dict[str, object]) -> list[str]:
     local = row.get('in_process')
     local = local if isinstance(local, dict) else {}
     keys = ('rmse_m', 'max_error_m', 'cct_s', 'n_scored')
+    attempts = row.get('pause_attempts')
+    attempts = attempts if isinstance(attempts, list) else []
     identical = 'identical' if row.get('identical') else '**not identical**'
+    first = runs[0] if runs and isinstance(runs[0], dict) else {}
+    gaps = [
+        abs(float(a) - float(b))
+        for a, b in ((first.get(k), local.get(k)) for k in keys)
+        if isinstance(a, (int, float)) and isinstance(b, (int, float))
+    ]
+    gap = f'{max(gaps):.3g}' if len(gaps) == len(keys) else 'n/a'
     lines = [
         '### Back-to-back runs in one simulator',
         '',
         f'`test/integration/test_back_to_back.py`: {len(runs)} lockstep runs of '
         f'`{row.get("course")}` ({row.get("law")}, {row.get("model")} model) in one '
         '`jackal_sim` and one `hrbr_controller`, both reset through their `~/reset` services '
-        'between runs, with a fresh `hrbr_evaluator` (bag and `score.json`) per run. The ten '
-        f'scores are {identical} (exact equality). Values printed with all their digits.',
+        "between runs (the order that starts every run at t = 0 is in the test's docstring), "
+        'with a fresh `hrbr_evaluator` (bag and `score.json`) per run. Required: the scores '
+        'of all runs identical (exact equality) and equal to the in-process run within 1e-6. '
+        f'Observed: {identical}; largest difference from the in-process run {gap}. '
+        'Values are printed with all their digits; the wall time of '
+        "runs 2 onwards includes the resets and the evaluator's start; *pause attempts* counts "
+        'the tries needed to pause the loop before the run (a stale odometry message reaching '
+        'the reset controller costs one).',
         '',
-        '| run | ' + ' | '.join(keys) + ' | completed | wall time |',
-        '|---|' + '---|' * (len(keys) + 2),
+        '| run | ' + ' | '.join(keys) + ' | completed | wall time | pause attempts |',
+        '|---|' + '---|' * (len(keys) + 3),
     ]
     for number, run in enumerate(runs, start=1):
         if not isinstance(run, dict):
             continue
         cells = ' | '.join(repr(run.get(key)) for key in keys)
+        tries = attempts[number - 1] if number <= len(attempts) else ''
         lines.append(
             f'| {number} | {cells} | {_number(run.get("completed"))} | '
-            f'{_number(run.get("wall_s"))} s |'
+            f'{_number(run.get("wall_s"))} s | {tries} |'
         )
     lines.append(
-        '| in process (`execute_run`) | ' + ' | '.join(repr(local.get(k)) for k in keys) + ' | | |'
+        '| in process (`execute_run`) | '
+        + ' | '.join(repr(local.get(k)) for k in keys)
+        + ' | | | |'
     )
     return [*lines, '']
 
 
-def _long_runs(rows: list[dict[str, object]], load: str) -> list[str]:
-    lines = ['## Long runs', '']
+def _run_summary(load: str, failed: Sequence[str], notes: Sequence[str]) -> list[str]:
+    lines = []
     if load:
-        lines += [f'Machine load (`/proc/loadavg`) before / after the test run: {load}.', '']
+        lines += [
+            f'Machine load (`/proc/loadavg`: 1, 5, 15 min) before / after the test run: {load} '
+            '(a shared machine with 2 cores).',
+            '',
+        ]
+    if failed:
+        lines += [
+            'Tests that failed in this run (from the pytest summary; a failed fault test '
+            'recorded no row below):',
+            '',
+            *[f'- `{_clean(line)}`' for line in failed],
+            '',
+        ]
+    else:
+        lines += ['Every test of the run passed (expected failures aside).', '']
+    if notes:
+        lines += ['Notes on this run:', '', *[f'- {note}' for note in notes], '']
+    return lines
+
+
+def pytest_failures(text: str) -> list[str]:
+    """Return the ``FAILED``/``ERROR`` lines of a pytest short test summary (``-ra``)."""
+    return [
+        line.strip()
+        for line in text.splitlines()
+        if line.startswith(('FAILED ', 'ERROR ')) and '::' in line
+    ]
+
+
+def _long_runs(rows: list[dict[str, object]]) -> list[str]:
+    lines = ['## Long runs', '']
     if not rows:
         return [*lines, 'No long-run observations in this run.', '']
     for row in rows:
@@ -262,12 +321,20 @@ def _long_runs(rows: list[dict[str, object]], load: str) -> list[str]:
     return lines
 
 
-def render(rows: list[dict[str, object]], *, load: str = '') -> str:
-    """Return ``docs/reliability.md``: bad input, faults across processes, long runs.
+def render(
+    rows: list[dict[str, object]],
+    *,
+    load: str = '',
+    failed: Sequence[str] = (),
+    notes: Sequence[str] = (),
+) -> str:
+    """Return ``docs/reliability.md``: faults across processes, bad input, long runs.
 
     Args:
         rows: the observations (module docstring).
-        load: the machine load to state in *Long runs* (empty: not stated).
+        load: the machine load to state (empty: not stated).
+        failed: the ``FAILED``/``ERROR`` lines of the run's pytest summary.
+        notes: what the person who ran the tests found out about the failures.
     """
     by_group: dict[str, list[dict[str, object]]] = defaultdict(list)
     for row in rows:
@@ -279,9 +346,10 @@ def render(rows: list[dict[str, object]], *, load: str = '') -> str:
         'the tests. Generated by `tools/reliability_report.py` from a test run (see its '
         'docstring); do not edit the tables by hand.',
         '',
+        *_run_summary(load, failed, notes),
         *_faults(by_group.get('fault', [])),
         *_bad_input(by_group),
-        *_long_runs(by_group.get('long-run', []), load),
+        *_long_runs(by_group.get('long-run', [])),
     ]
     return '\n'.join(lines).rstrip() + '\n'
 
@@ -292,7 +360,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('rows', type=Path, nargs='+', help='JSON lines files from the tests')
     parser.add_argument('-o', '--out', type=Path, default=Path('docs/reliability.md'))
     parser.add_argument('--load', default='', help='machine load to state (/proc/loadavg)')
+    parser.add_argument(
+        '--pytest-output', type=Path, help="the run's pytest output, for its failed tests"
+    )
+    parser.add_argument(
+        '--note', action='append', default=[], help='a finding about the run (repeatable)'
+    )
     args = parser.parse_args(argv)
+    failed: list[str] = []
+    if args.pytest_output is not None:
+        try:
+            failed = pytest_failures(args.pytest_output.read_text(encoding='utf-8'))
+        except OSError as err:
+            print(
+                f'error: {args.pytest_output}: cannot read: {err.strerror or err}', file=sys.stderr
+            )
+            return 2
     rows: list[dict[str, object]] = []
     for path in args.rows:
         try:
@@ -309,7 +392,8 @@ def main(argv: list[str] | None = None) -> int:
                 print(f'error: {path}:{number}: not JSON: {err.msg}', file=sys.stderr)
                 return 2
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(render(rows, load=args.load), encoding='utf-8')
+    text = render(rows, load=args.load, failed=failed, notes=args.note)
+    args.out.write_text(text, encoding='utf-8')
     print(f'wrote {args.out} ({len(rows)} rows)', file=sys.stderr)
     return 0
 
