@@ -1,9 +1,9 @@
 """Spinning a node and stopping it on SIGINT/SIGTERM: the one loop every node's ``main`` uses.
 
 Each node initialises rclpy with ``SignalHandlerOptions.NO`` and installs :func:`stop_on_signals`
-instead: a signal raises :class:`StopRequested` in the main thread, so ``main`` can still
-publish (a zero command, a final status, a closed bag) before the context goes. rclpy's own
-handlers would shut the context down first.
+instead: a signal makes :func:`spin` raise :class:`StopRequested` between callbacks, so
+``main`` can still publish (a zero command, a final status, a closed bag) before the context
+goes. rclpy's own handlers would shut the context down first.
 
 :func:`spin` keeps one ``SingleThreadedExecutor`` for the whole run. ``rclpy.spin_once(node)``
 adds the node to the global executor and removes it again on every call, and a ``timeout_sec``
@@ -29,7 +29,7 @@ from rclpy.executors import SingleThreadedExecutor
 if TYPE_CHECKING:
     from rclpy.node import Node
 
-__all__ = ['WAKE_PERIOD_S', 'StopRequested', 'spin', 'stop_on_signals']
+__all__ = ['WAKE_PERIOD_S', 'StopRequested', 'raise_if_stop_requested', 'spin', 'stop_on_signals']
 
 WAKE_PERIOD_S = 0.1
 """Longest a blocking wait holds off a signal or the ``until`` predicate [s]."""
@@ -39,19 +39,39 @@ class StopRequested(Exception):  # noqa: N818 - a control-flow signal, not an er
     """Raised in the main thread by SIGINT/SIGTERM so the node can clean up before exiting."""
 
 
-def _raise_stop(signum: int, frame: object) -> None:  # noqa: ARG001
-    raise StopRequested(signal.Signals(signum).name)
+_requested: list[str] = []
+"""The name of the first SIGINT/SIGTERM received inside :func:`stop_on_signals`, if any."""
+
+
+def _record_stop(signum: int, frame: object) -> None:  # noqa: ARG001
+    # Only record: an exception raised here would surface inside whatever C call the signal
+    # interrupted (a message's deserialisation, say) as some other error type.
+    if not _requested:
+        _requested.append(signal.Signals(signum).name)
+
+
+def raise_if_stop_requested() -> None:
+    """Raise :class:`StopRequested` if SIGINT/SIGTERM arrived (call from a node's own loop).
+
+    Raises:
+        StopRequested: naming the signal.
+    """
+    if _requested:
+        raise StopRequested(_requested[0])
 
 
 @contextlib.contextmanager
 def stop_on_signals() -> Iterator[None]:
-    """Raise :class:`StopRequested` on SIGINT/SIGTERM inside the block; ignore both after it.
+    """Turn SIGINT/SIGTERM inside the block into :class:`StopRequested`; ignore both after it.
 
-    Ignoring them on the way out keeps a second signal from interrupting the clean-up (the
-    stop commands, the bag's summary) that follows the block.
+    The handler only records the signal; :func:`spin` (and :func:`raise_if_stop_requested` in a
+    node's own loop) raises it between callbacks, within ``wake_period_s``. Ignoring both on
+    the way out keeps a second signal from interrupting the clean-up (the stop commands, the
+    bag's summary) that follows the block.
     """
-    signal.signal(signal.SIGINT, _raise_stop)
-    signal.signal(signal.SIGTERM, _raise_stop)
+    _requested.clear()
+    signal.signal(signal.SIGINT, _record_stop)
+    signal.signal(signal.SIGTERM, _record_stop)
     try:
         yield
     finally:
@@ -83,6 +103,7 @@ def spin(
     deadline = None if duration_s is None else time.monotonic() + duration_s
     try:
         while node.context.ok() and not (until is not None and until()):
+            raise_if_stop_requested()
             if deadline is None:
                 executor.spin_once()
                 continue

@@ -35,7 +35,7 @@ from hrbr_fuzzy_nav.ros.conversions import (
     vehicle_state_to_odometry,
 )
 from hrbr_fuzzy_nav.ros.parameters import check_parameters, declare_settings, parameter_values
-from hrbr_fuzzy_nav.ros.spin import StopRequested, stop_on_signals
+from hrbr_fuzzy_nav.ros.spin import StopRequested, raise_if_stop_requested, stop_on_signals
 from sim_jackal.command_gate import CommandGate
 from sim_jackal.errors import SimJackalError
 from sim_jackal.models import MODEL_NAMES, make_vehicle
@@ -228,9 +228,11 @@ class SimNode(Node):
             self._odom_pub.get_subscription_count() < wanted
             or (lockstep and self._cmd_sub.get_publisher_count() < 1)
         ):
+            raise_if_stop_requested()
             rclpy.spin_once(self, timeout_sec=0.01)
         settle = time.monotonic() + 0.5  # let the rest of the graph (evaluator ↔ controller) match
         while rclpy.ok() and time.monotonic() < settle:
+            raise_if_stop_requested()
             rclpy.spin_once(self, timeout_sec=0.01)
         self.get_logger().info(f'{wanted} odometry subscriber(s) matched: starting')
 
@@ -238,12 +240,14 @@ class SimNode(Node):
         """Step and publish until the context shuts down (or a signal interrupts)."""
         self._wait_for_peers()
         while rclpy.ok():
+            raise_if_stop_requested()
             if self._reset_requested:
                 self._reset()
             seen = self.commands_received
             if bool(self.values['lockstep']):
                 deadline = time.monotonic() + float(self.values['lockstep_timeout'])
                 while self.commands_received == seen and time.monotonic() < deadline:
+                    raise_if_stop_requested()
                     rclpy.spin_once(self, timeout_sec=0.001)
                 if self.commands_received == seen:
                     self._warn_throttled('lockstep', 'lockstep: no command in time, advancing')
@@ -257,6 +261,7 @@ class SimNode(Node):
             if rtf > 0.0:
                 target = self._wall_origin + state.t_s / rtf
                 while (remaining := target - time.monotonic()) > 0.0:
+                    raise_if_stop_requested()
                     rclpy.spin_once(self, timeout_sec=min(remaining, 0.005))
             self._publish_state()
 
