@@ -67,6 +67,9 @@ LATCHED = QoSProfile(
 STOP_REPEATS = 3
 """How many zero commands are sent on every transition into a stop and at shutdown."""
 ODOM_QUEUE_DEPTH = 1000
+MAX_DRAIN = 100
+"""At most this many queued odometry messages are answered in one wake before timers and
+services get their turn."""
 """Odometry subscription depth: 1 s of 1 kHz odometry, so a scheduler or GC stall of the node
 shorter than that delays messages instead of dropping them (latency grows only while a backlog
 exists). A depth of 100 lost messages at 1 kHz on a loaded 2-core machine
@@ -100,7 +103,7 @@ class ControllerNode(Node):
         self._aim_pub = self.create_publisher(PointStamped, '~/aim_point', 10)
         self._errors_pub = self.create_publisher(Float64MultiArray, '~/errors', 10)
         self._rules_pub = self.create_publisher(Int32MultiArray, '~/fired_rules', 10)
-        self.create_subscription(
+        self._odom_sub = self.create_subscription(
             Odometry, self.settings.odom_topic, self._on_odometry, ODOM_QUEUE_DEPTH
         )
         self._timer: Timer | None = None
@@ -183,6 +186,18 @@ class ControllerNode(Node):
 
     # -- callbacks --------------------------------------------------------------------
     def _on_odometry(self, msg: Odometry) -> None:
+        self._handle_odometry(msg)
+        # rclpy's executor runs one callback per wait and rebuilds its wait set each time,
+        # which costs more than a control step; take what queued meanwhile straight from the
+        # subscription (as the executor's own take does), so a burst is answered in one wake.
+        for _ in range(MAX_DRAIN):
+            with self._odom_sub.handle:
+                taken = self._odom_sub.handle.take_message(Odometry, False)
+            if taken is None:
+                return
+            self._handle_odometry(taken[0])
+
+    def _handle_odometry(self, msg: Odometry) -> None:
         self.odometry_received += 1
         now_s = self._now_s()
         try:
