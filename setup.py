@@ -60,6 +60,8 @@ setup(
             'mypy>=1.11',
             'types-PyYAML',
             'types-tqdm',
+            'colcon-common-extensions',
+            'ros-jazzy-ament-package',
             'distributed>=2023.1',
         ],
         'cluster': ['distributed>=2023.1'],
