@@ -36,7 +36,6 @@ __all__ = [
     'stop_process',
 ]
 
-EXECUTABLES = ('jackal_sim', 'hrbr_controller', 'hrbr_evaluator')
 READY_MARKERS = {'hrbr_evaluator': 'recording to', 'hrbr_controller': 'law '}
 """What each node logs once its subscriptions exist."""
 
@@ -300,15 +299,3 @@ def run_closed_loop(
         raise HrbrFuzzyNavError(msg)
     score = json.loads(score_path.read_text(encoding='utf-8'))
     return ClosedLoopResult(score, bag_path, codes, time.monotonic() - started)
-
-
-def summarise(results: Sequence[ClosedLoopResult]) -> str:
-    """Return one line per result: course, law, RMSE, max error, CCT."""
-    lines = []
-    for r in results:
-        s = r.score
-        lines.append(
-            f'{s.get("course")} {s.get("law")}: completed={s.get("completed")} '
-            f'RMSE {s.get("rmse_m")} m, max {s.get("max_error_m")} m, CCT {s.get("cct_s")} s'
-        )
-    return '\n'.join(lines)

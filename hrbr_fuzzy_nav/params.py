@@ -7,14 +7,10 @@ description; the CLI, course files and the ROS parameter layer all validate thro
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 import math
-from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.errors import ParamError
-
-if TYPE_CHECKING:
-    from collections.abc import Mapping
 
 __all__ = ['LAW_NAMES', 'LAW_PARAM_SCHEMA', 'LawParams', 'ParamSpec', 'validate_law_params']
 
@@ -84,19 +80,6 @@ class LawParams:
 
     def __post_init__(self) -> None:
         validate_law_params(self)
-
-    def with_values(self, values: Mapping[str, float | bool]) -> LawParams:
-        """Return a copy with ``values`` applied (validated), for live parameter updates.
-
-        Raises:
-            ParamError: an unknown name or an invalid value.
-        """
-        known = {f.name for f in fields(self)}
-        unknown = sorted(set(values) - known)
-        if unknown:
-            msg = f'unknown law parameter(s): {", ".join(unknown)}'
-            raise ParamError(msg)
-        return replace(self, **values)  # type: ignore[arg-type]
 
 
 def validate_law_params(params: LawParams) -> None:

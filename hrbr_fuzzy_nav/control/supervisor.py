@@ -101,7 +101,6 @@ class Supervisor:
         self._pose: Pose2D | None = None
         self._stamp_s = -math.inf
         self._received_s = -math.inf
-        self._fresh = False
         self._bad_reason = ''
         self._complete = False
         self._last: tuple[Status, str] | None = None
@@ -123,7 +122,6 @@ class Supervisor:
         self._pose = pose
         self._stamp_s = stamp_s
         self._received_s = received_s
-        self._fresh = True
         self._bad_reason = ''
         return True
 
@@ -131,12 +129,6 @@ class Supervisor:
         """Record odometry that could not be used; the robot stops until good odometry returns."""
         self.rejected_odometry += 1
         self._bad_reason = reason
-        self._fresh = False
-
-    @property
-    def has_new_odometry(self) -> bool:
-        """Whether a sample arrived since the last :meth:`decide` (per-message control)."""
-        return self._fresh
 
     def watchdog(self, now_s: float) -> SupervisorOutput | None:
         """Return a stop decision if the robot must not be tracking at ``now_s``, else None.
@@ -154,7 +146,6 @@ class Supervisor:
 
     def decide(self, now_s: float) -> SupervisorOutput:
         """Return the command for time ``now_s`` [s] (the receive clock of :meth:`odometry`)."""
-        self._fresh = False
         diagnostics: Diagnostics | None = None
         command = STOP_COMMAND
         if self._complete:
