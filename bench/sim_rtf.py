@@ -53,7 +53,7 @@ def measure_real_time_factors(*, sim_seconds: float = 10.0, repeats: int = 3) ->
         ``{'benchmark': 'sim_rtf', 'dynamic': {...}, 'kinematic': {...} | None, ...}``; the
         kinematic entry is None when that model is not available.
     """
-    from sim_jackal.dynamic import DynamicJackal  # noqa: PLC0415
+    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415
 
     commands = _commands(sim_seconds)
     dynamic = DynamicJackal()

@@ -1,4 +1,4 @@
-# Dynamic Jackal model (sim_jackal.params.JackalParams), the authors' values: PAPER.md §5.
+# Dynamic Jackal model (sim_jackal.dynamic.params.JackalParams), the authors' values: PAPER.md §5.
 # Body frame: x forward, y left, z up; the chassis box is centred on it. Every field is required.
 
 # Chassis

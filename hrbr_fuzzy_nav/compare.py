@@ -277,7 +277,7 @@ def _vehicle_config_file(variant: Variant, folder: Path) -> Path:
     """Write the shipped dynamic-model config with the variant's overrides; return its path."""
     import yaml  # noqa: PLC0415
 
-    from sim_jackal.models import default_config_path  # noqa: PLC0415
+    from sim_jackal.vehicles import default_config_path  # noqa: PLC0415
 
     data = yaml.safe_load(default_config_path('dynamic').read_text(encoding='utf-8'))
     for name, value in variant.vehicle_overrides:
@@ -680,7 +680,7 @@ def build_table(
 def _effective_delay_s(settings: CompareSettings) -> float:
     if settings.delay_s is not None:
         return settings.delay_s
-    from sim_jackal.models import make_vehicle  # noqa: PLC0415
+    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     vehicle = make_vehicle(settings.model)
     delay: object = getattr(vehicle, 'delay_s', None)

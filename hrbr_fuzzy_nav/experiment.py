@@ -95,7 +95,7 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
     from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415 - keeps imports light
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.runner import default_max_time_s, run_course  # noqa: PLC0415
-    from sim_jackal.models import make_vehicle  # noqa: PLC0415
+    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     course = load_course(spec.course_name)
     speed_mps = course.speed_mps if spec.speed_mps is None else spec.speed_mps

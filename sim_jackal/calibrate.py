@@ -54,7 +54,7 @@ if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
     from sim_jackal.base import VehicleModel
-    from sim_jackal.model import FloatArray
+    from sim_jackal.dynamic.model_builder import FloatArray
 
 __all__ = [
     'FIT_BOUNDS',
@@ -606,7 +606,7 @@ def calibrate_dynamic(
         The fit, compared on the sampled v and ω (``v_mps``, ``omega_radps`` of the state).
     """
     if vehicle is None:
-        from sim_jackal.dynamic import DynamicJackal  # noqa: PLC0415 - Pinocchio is heavy
+        from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio is heavy
 
         vehicle = DynamicJackal()
     schedule, recording = record_protocol(vehicle, protocol)
@@ -683,7 +683,7 @@ def kinematic_config_text(result: CalibrationResult) -> str:
 
     The file starts with the shipped comment header, then says where the numbers come from and
     the residuals before and after; its ``kinematic:`` mapping is what
-    :func:`sim_jackal.models.make_vehicle` reads.
+    :func:`sim_jackal.vehicles.make_vehicle` reads.
 
     Args:
         result: the calibration.

@@ -7,10 +7,10 @@ targets (v*, ω*) for the lags in one of two ways.
 
 With ``use_wheel_saturation`` (the default), the differential-drive front end of the dynamic
 model: the command, clamped to the platform limits (±v_max, ±ω_max), is mapped to rim speed
-targets exactly as :func:`sim_jackal.drive.command_to_rim_speeds` does for the dynamic Jackal
-(PAPER.md §5, constants from :class:`sim_jackal.params.JackalParams`: g = 0.9782, c = 0.275 m,
-each rim target clamped to ±2.2 m/s), and the two rim speeds are turned back into a body
-motion with a fitted effective half track b (``effective_half_track_m``) and the speed gain:
+targets exactly as :func:`sim_jackal.dynamic.drive.command_to_rim_speeds` does for the dynamic
+Jackal (PAPER.md §5, constants from :class:`sim_jackal.dynamic.params.JackalParams`: g = 0.9782,
+c = 0.275 m, each rim target clamped to ±2.2 m/s), and the two rim speeds are turned back into a
+body motion with a fitted effective half track b (``effective_half_track_m``) and the speed gain:
 
     v_l, v_r = clamp(g v_c ∓ c ω_c, ±2.2 m/s)
     v* = g_v (v_l + v_r) / 2              ω* = (v_r − v_l) / (2 b)
@@ -67,9 +67,9 @@ from typing import TYPE_CHECKING
 from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
 from sim_jackal.base import VehicleState
 from sim_jackal.delay import CommandDelay
-from sim_jackal.drive import command_to_rim_speeds
+from sim_jackal.dynamic.drive import command_to_rim_speeds
+from sim_jackal.dynamic.params import JackalParams
 from sim_jackal.errors import SimConfigError
-from sim_jackal.params import JackalParams
 
 if TYPE_CHECKING:
     from collections.abc import Mapping

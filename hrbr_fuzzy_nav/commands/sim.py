@@ -2,7 +2,7 @@
 
 Prints the fitted parameters and the RMS residuals before (the starting parameters: the
 built-in :class:`~sim_jackal.kinematic.KinematicParams` defaults, or ``--initial``) and after,
-and writes a kinematic config file that :func:`sim_jackal.models.make_vehicle` loads. It never
+and writes a kinematic config file that :func:`sim_jackal.vehicles.make_vehicle` loads. It never
 overwrites a file without ``--force``. Bad input (a missing or unusable bag, a bad config, an
 existing output file) exits 2.
 """
@@ -115,7 +115,7 @@ def calibrate_command(args: argparse.Namespace) -> int:
     initial = KinematicParams()
     if args.initial is not None:
         from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-        from sim_jackal.models import make_vehicle  # noqa: PLC0415
+        from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
         vehicle = make_vehicle('kinematic', config_path=args.initial)
         if isinstance(vehicle, KinematicJackal):
@@ -128,7 +128,7 @@ def calibrate_command(args: argparse.Namespace) -> int:
             args.from_bag, odom_topic=args.odom_topic, cmd_topic=args.cmd_topic, initial=initial
         )
     else:
-        from sim_jackal.models import make_vehicle  # noqa: PLC0415
+        from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
         name = 'quick' if args.quick else 'full'
         result = calibrate.calibrate_dynamic(

@@ -38,7 +38,7 @@ from hrbr_fuzzy_nav.ros.parameters import check_parameters, declare_settings, pa
 from hrbr_fuzzy_nav.ros.spin import StopRequested, raise_if_stop_requested, stop_on_signals
 from sim_jackal.command_gate import CommandGate
 from sim_jackal.errors import SimJackalError
-from sim_jackal.models import MODEL_NAMES, make_vehicle
+from sim_jackal.vehicles import MODEL_NAMES, make_vehicle
 
 if TYPE_CHECKING:
     from rcl_interfaces.msg import SetParametersResult

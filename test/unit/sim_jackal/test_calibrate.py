@@ -25,10 +25,10 @@ from sim_jackal.calibrate import (
     protocol_schedule,
     record_protocol,
 )
-from sim_jackal.dynamic import DynamicJackal
+from sim_jackal.dynamic.jackal import DynamicJackal
 from sim_jackal.errors import SimConfigError
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
-from sim_jackal.models import make_vehicle
+from sim_jackal.vehicles import make_vehicle
 
 if TYPE_CHECKING:
     from pathlib import Path

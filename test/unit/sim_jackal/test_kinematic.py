@@ -13,9 +13,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pytest
 
+from sim_jackal.dynamic.params import JackalParams
 from sim_jackal.errors import SimConfigError
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
-from sim_jackal.params import JackalParams
 
 if TYPE_CHECKING:
     from sim_jackal.base import VehicleModel, VehicleState

@@ -2,7 +2,7 @@
 
 Equations, per contact point (32 on each wheel rim, the 8 chassis box corners), with the ground
 taken as its tangent plane at the point (unit upward normal n, tangent basis t1, t2, see
-:mod:`sim_jackal.terrain`):
+:mod:`sim_jackal.dynamic.terrain`):
 
 - penetration δ = max(0, n_z (h(x, y) − z)) ≥ 0 and normal velocity ż = n · ṗ (> 0 moving away);
 - normal force f_n = √δ (K δ − D ż); the point is in contact only if f_n > 0;
@@ -41,12 +41,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sim_jackal.terrain import FlatTerrain
+from sim_jackal.dynamic.terrain import FlatTerrain
 
 if TYPE_CHECKING:
-    from sim_jackal.model import FloatArray
-    from sim_jackal.params import JackalParams
-    from sim_jackal.terrain import Terrain
+    from sim_jackal.dynamic.model_builder import FloatArray
+    from sim_jackal.dynamic.params import JackalParams
+    from sim_jackal.dynamic.terrain import Terrain
 
 __all__ = ['ContactSummary', 'GroundContact', 'rim_point_angles_rad']
 
@@ -224,7 +224,7 @@ class GroundContact:
         """Return Jᵀ f of all contact forces and advance the deformations u from t to t + h.
 
         Args:
-            q: configuration (nq = 11, see :mod:`sim_jackal.model`), as a list.
+            q: configuration (nq = 11, see :mod:`sim_jackal.dynamic.model_builder`), as a list.
             v: velocity (nv = 10), as a list.
             t_s: time of ``q``, ``v`` [s].
             h_s: step length [s]; u is advanced to ``t_s + h_s``.

@@ -79,7 +79,7 @@ def make_vehicle(
         if dt_s is not None:
             params = replace(params, dt_s=dt_s)
         return KinematicJackal(params=params)
-    from sim_jackal.dynamic import DynamicJackal  # noqa: PLC0415
-    from sim_jackal.params import load_jackal_params  # noqa: PLC0415
+    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415
+    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415
 
     return DynamicJackal(load_jackal_params(path), delay_s=delay_s, dt_s=dt_s)

@@ -14,9 +14,9 @@ from numpy.testing import assert_allclose
 import pinocchio as pin
 import pytest
 
-from sim_jackal import dynamics
-from sim_jackal.model import build_model, configuration
-from sim_jackal.params import JackalParams
+from sim_jackal.dynamic import integrator
+from sim_jackal.dynamic.model_builder import build_model, configuration
+from sim_jackal.dynamic.params import JackalParams
 
 
 @pytest.fixture(scope='module')
@@ -77,7 +77,7 @@ def test_generalized_force_of_a_point_matches_the_frame_jacobian(model: pin.Mode
     jac = pin.getFrameJacobian(model, data, 3, pin.SE3(np.eye(3), local), pin.LOCAL_WORLD_ALIGNED)
     force_w = np.array([3.0, -2.0, 40.0])
     expected = jac[:3].T @ force_w
-    # By hand (sim_jackal.contact docstring): f_b = Rᵀ f, base (f_b, b × f_b), wheel
+    # By hand (sim_jackal.dynamic.contact docstring): f_b = Rᵀ f, base (f_b, b × f_b), wheel
     # e_y · ((b − c) × f_b), where b − c is the wheel-frame point turned into the body frame.
     rotation = data.oMi[1].rotation
     f_b = rotation.T @ force_w
@@ -97,7 +97,7 @@ def test_free_fall_matches_semi_implicit_euler_by_hand(model: pin.Model) -> None
     v = np.zeros(model.nv)
     h, steps = 1e-3, 200
     for _ in range(steps):
-        q, v = dynamics.step(model, data, q, v, np.zeros(model.nv), dt_s=h)
+        q, v = integrator.step(model, data, q, v, np.zeros(model.nv), dt_s=h)
     # v_n = -g n h; z_n = z0 - g h² n (n + 1) / 2 (velocity updated before position).
     assert v[2] == pytest.approx(-9.81 * steps * h, rel=1e-12)
     assert q[2] == pytest.approx(10.0 - 9.81 * h * h * steps * (steps + 1) / 2, rel=1e-12)
@@ -127,6 +127,6 @@ def test_quaternion_stays_unit_while_tumbling(model: pin.Model) -> None:
     v = np.array([0.0, 0.0, 0.0, 3.0, -2.0, 5.0, 0.0, 0.0, 0.0, 0.0])
     worst = 0.0
     for _ in range(5000):
-        q, v = dynamics.step(model, data, q, v, np.zeros(model.nv), dt_s=5e-4)
+        q, v = integrator.step(model, data, q, v, np.zeros(model.nv), dt_s=5e-4)
         worst = max(worst, abs(float(np.linalg.norm(q[3:7])) - 1.0))
     assert worst < 1e-12, f'quaternion norm drifted by {worst:.3e}'

@@ -2,14 +2,14 @@
 
 Equations: the model's equation of motion M(q) v̇ + C(q, v) v + g(q) = τ + Jᵀ f is solved for v̇
 by the articulated-body algorithm (``pin.aba``), with τ the wheel torques and Jᵀ f the contact
-forces already in generalised coordinates (:mod:`sim_jackal.contact`). Semi-implicit Euler:
+forces already in generalised coordinates (:mod:`sim_jackal.dynamic.contact`). Semi-implicit Euler:
 
     v⁺ = v + h v̇(q, v, τ)
     q⁺ = q ⊕ h v⁺           (``pin.integrate``: the base moves on SE(3), so the quaternion
                              stays a unit quaternion; it is never added to by hand)
 
-Conventions: q and v as in :mod:`sim_jackal.model` (base twist in the body frame). Nothing here
-reads a clock; the caller owns simulated time.
+Conventions: q and v as in :mod:`sim_jackal.dynamic.model_builder` (base twist in the body
+frame). Nothing here reads a clock; the caller owns simulated time.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 import pinocchio as pin
 
 if TYPE_CHECKING:
-    from sim_jackal.model import FloatArray
+    from sim_jackal.dynamic.model_builder import FloatArray
 
 __all__ = ['step']
 
@@ -36,7 +36,7 @@ def step(
     """Advance (q, v) by one semi-implicit Euler step under the generalised force ``tau``.
 
     Args:
-        model: the Jackal model (:func:`sim_jackal.model.build_model`).
+        model: the Jackal model (:func:`sim_jackal.dynamic.model_builder.build_model`).
         data: its work buffers (``model.createData()``), overwritten.
         q: configuration (nq).
         v: velocity (nv).

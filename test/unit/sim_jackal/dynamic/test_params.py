@@ -9,15 +9,15 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sim_jackal.errors import SimConfigError
-from sim_jackal.params import (
+from sim_jackal.dynamic.params import (
     JackalParams,
     load_jackal_params,
     max_stable_dt_s,
     static_penetration_m,
 )
+from sim_jackal.errors import SimConfigError
 
-CONFIG = Path(__file__).resolve().parents[3] / 'config' / 'jackal.yaml'
+CONFIG = Path(__file__).resolve().parents[4] / 'config' / 'jackal.yaml'
 
 
 def _write(tmp_path: Path, data: object) -> Path:

@@ -3,9 +3,9 @@
 :class:`DynamicJackal` implements :class:`sim_jackal.base.VehicleModel` (``name = 'dynamic'``).
 Each ``step`` pushes the command into the delay FIFO and advances exactly ``duration_s`` in
 equal substeps no longer than ``dt_s``; each substep evaluates the contact forces
-(:mod:`sim_jackal.contact`) and the wheel PIDs (:mod:`sim_jackal.drive`) at the current state,
-then integrates (:mod:`sim_jackal.dynamics`). No wall clock is read and nothing is random, so
-the same commands give the same trajectory bit for bit.
+(:mod:`sim_jackal.dynamic.contact`) and the wheel PIDs (:mod:`sim_jackal.dynamic.drive`) at the
+current state, then integrates (:mod:`sim_jackal.dynamic.integrator`). No wall clock is read and
+nothing is random, so the same commands give the same trajectory bit for bit.
 """
 
 from __future__ import annotations
@@ -18,20 +18,20 @@ import numpy as np
 import pinocchio as pin
 
 from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
-from sim_jackal import dynamics
 from sim_jackal.base import VehicleState
-from sim_jackal.contact import GroundContact
 from sim_jackal.delay import CommandDelay
-from sim_jackal.drive import WheelPid, command_to_rim_speeds
+from sim_jackal.dynamic import integrator
+from sim_jackal.dynamic.contact import GroundContact
+from sim_jackal.dynamic.drive import WheelPid, command_to_rim_speeds
+from sim_jackal.dynamic.model_builder import build_model, configuration
+from sim_jackal.dynamic.params import JackalParams
+from sim_jackal.dynamic.terrain import FlatTerrain
 from sim_jackal.errors import SimConfigError
-from sim_jackal.model import build_model, configuration
-from sim_jackal.params import JackalParams
-from sim_jackal.terrain import FlatTerrain
 
 if TYPE_CHECKING:
-    from sim_jackal.contact import ContactSummary
-    from sim_jackal.model import FloatArray
-    from sim_jackal.terrain import Terrain
+    from sim_jackal.dynamic.contact import ContactSummary
+    from sim_jackal.dynamic.model_builder import FloatArray
+    from sim_jackal.dynamic.terrain import Terrain
 
 __all__ = ['DynamicJackal', 'static_equilibrium']
 
@@ -161,7 +161,7 @@ class DynamicJackal:
 
     @property
     def q(self) -> FloatArray:
-        """Return a copy of the configuration (see :mod:`sim_jackal.model`)."""
+        """Return a copy of the configuration (see :mod:`sim_jackal.dynamic.model_builder`)."""
         return np.array(self._q, dtype=np.float64)
 
     @property
@@ -287,7 +287,7 @@ class DynamicJackal:
         contact_force = self.contact.generalized_force
         pid_torques = self.pid.torques
         active = self.delay.active
-        integrate = dynamics.step
+        integrate = integrator.step
         q, v, t = self._q, self._v, t_start
         cmd, (left, right) = self._active_cmd, self._targets_mps
         wheel_tau = self.wheel_torques_nm

@@ -20,7 +20,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from sim_jackal.params import JackalParams
+    from sim_jackal.dynamic.params import JackalParams
 
 __all__ = ['WheelPid', 'command_to_rim_speeds']
 

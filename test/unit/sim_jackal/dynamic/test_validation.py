@@ -13,11 +13,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from sim_jackal import dynamics
-from sim_jackal.contact import rim_point_angles_rad
-from sim_jackal.dynamic import DynamicJackal, static_equilibrium
-from sim_jackal.params import JackalParams
-from sim_jackal.terrain import PlaneTerrain
+from sim_jackal.dynamic import integrator
+from sim_jackal.dynamic.contact import rim_point_angles_rad
+from sim_jackal.dynamic.jackal import DynamicJackal, static_equilibrium
+from sim_jackal.dynamic.params import JackalParams
+from sim_jackal.dynamic.terrain import PlaneTerrain
 
 CONTROL_S = 0.02
 MASS_KG = 16.523 + 4 * 0.477
@@ -195,7 +195,7 @@ def test_passive_coast_never_gains_mechanical_energy() -> None:
     energies = [_mechanical_energy(sim, q, v, t)]
     for _ in range(2000):
         tau = np.array(sim.contact.generalized_force(q.tolist(), v.tolist(), t, h))
-        q, v = dynamics.step(sim.model, sim.data, q, v, tau, dt_s=h)
+        q, v = integrator.step(sim.model, sim.data, q, v, tau, dt_s=h)
         t += h
         energies.append(_mechanical_energy(sim, q, v, t))
     growth = float(np.max(np.diff(energies)))

@@ -236,9 +236,9 @@ def static_penetration_m(params: JackalParams) -> float:
 def max_stable_dt_s(params: JackalParams) -> float:
     """Return the largest integration step for which the ground contact stays stable [s].
 
-    The semi-implicit Euler step of :mod:`sim_jackal.dynamics` is stable for a spring-damper
-    of stiffness k, damping c and mass m when ω h < 2 (ω = √(k/m)) and c h / m < 2; the
-    tangential deformation relaxes with rate K/D, stable when h K / D < 2. The contact is
+    The semi-implicit Euler step of :mod:`sim_jackal.dynamic.integrator` is stable for a
+    spring-damper of stiffness k, damping c and mass m when ω h < 2 (ω = √(k/m)) and c h / m < 2;
+    the tangential deformation relaxes with rate K/D, stable when h K / D < 2. The contact is
     linearised at :data:`DYNAMIC_LOAD_FACTOR` times the static wheel penetration δ_s (dynamic
     loads): tangential stiffness K √δ and damping D √δ act on the wheel's rolling mass
     I_yy / r², the normal stiffness 1.5 K √δ on a quarter of the vehicle. The smallest of these

@@ -8,8 +8,8 @@ import numpy as np
 from numpy.testing import assert_allclose
 import pinocchio as pin
 
-from sim_jackal.model import WHEEL_JOINT_NAMES, build_model, configuration
-from sim_jackal.params import JackalParams
+from sim_jackal.dynamic.model_builder import WHEEL_JOINT_NAMES, build_model, configuration
+from sim_jackal.dynamic.params import JackalParams
 
 
 def test_tree_shape_and_names() -> None:

@@ -1,4 +1,4 @@
-"""Build the Pinocchio model of the Jackal from :class:`~sim_jackal.params.JackalParams`.
+"""Build the Pinocchio model of the Jackal from :class:`~sim_jackal.dynamic.params.JackalParams`.
 
 The kinematic tree (PAPER.md §5): a free-flyer joint carries the chassis (the body frame,
 ``base_link``), and four revolute joints about the body y axis (``pin.JointModelRY``) carry the
@@ -19,10 +19,10 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from sim_jackal.params import WHEEL_NAMES
+from sim_jackal.dynamic.params import WHEEL_NAMES
 
 if TYPE_CHECKING:
-    from sim_jackal.params import JackalParams
+    from sim_jackal.dynamic.params import JackalParams
 
 __all__ = [
     'BASE_JOINT_NAME',

@@ -9,10 +9,10 @@ from numpy.testing import assert_allclose
 import pinocchio as pin
 import pytest
 
-from sim_jackal.contact import GroundContact, rim_point_angles_rad
-from sim_jackal.model import build_model, configuration
-from sim_jackal.params import JackalParams
-from sim_jackal.terrain import FlatTerrain, PlaneTerrain
+from sim_jackal.dynamic.contact import GroundContact, rim_point_angles_rad
+from sim_jackal.dynamic.model_builder import build_model, configuration
+from sim_jackal.dynamic.params import JackalParams
+from sim_jackal.dynamic.terrain import FlatTerrain, PlaneTerrain
 
 K, D, MU, R = 1e6, 1000.0, 0.85, 0.098
 HUB_Z = -0.0345

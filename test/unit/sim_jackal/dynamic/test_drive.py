@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from sim_jackal.drive import WheelPid, command_to_rim_speeds
-from sim_jackal.params import JackalParams
+from sim_jackal.dynamic.drive import WheelPid, command_to_rim_speeds
+from sim_jackal.dynamic.params import JackalParams
 
 H = 5e-4
 MAPPING = {'linear_gain': 0.9782, 'angular_gain_m': 0.275, 'speed_limit_mps': 2.2}
