@@ -42,6 +42,9 @@ setup(
         'rosbags>=0.10',
         'mcap>=1.1',
         'tqdm>=4.60',
+        'scipy>=1.10',  # calibration: scipy.optimize.least_squares / differential_evolution
+        'cma>=3.3',  # tuning: CMA-ES
+        'SALib>=1.4.7',  # sensitivity: Sobol / Morris
     ],
     extras_require={
         'ros': [
@@ -49,8 +52,8 @@ setup(
             'ros-jazzy-common-interfaces',
             'ros-jazzy-rmw-fastrtps-cpp',
         ],
-        # scikit-fuzzy 0.5.0 imports scipy and networkx but does not declare them.
-        'bench': ['scikit-fuzzy>=0.5', 'scipy>=1.10', 'networkx>=3.0'],
+        # scikit-fuzzy 0.5.0 imports scipy (a core dependency) and networkx but does not declare them.
+        'bench': ['scikit-fuzzy>=0.5', 'networkx>=3.0'],
         'test': [
             'pytest>=8',
             'pytest-cov>=5',
