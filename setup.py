@@ -52,7 +52,7 @@ setup(
             'ros-jazzy-common-interfaces',
             'ros-jazzy-rmw-fastrtps-cpp',
         ],
-        # scikit-fuzzy 0.5.0 imports scipy (a core dependency) and networkx but does not declare them.
+        # scikit-fuzzy 0.5.0 imports scipy (a core dependency) and networkx, undeclared.
         'bench': ['scikit-fuzzy>=0.5', 'networkx>=3.0'],
         'test': [
             'pytest>=8',
