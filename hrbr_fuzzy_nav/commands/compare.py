@@ -26,7 +26,7 @@ MODEL_NAMES = ('kinematic', 'dynamic')
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``compare`` to the ``hrbr-nav`` parser."""
-    from hrbr_fuzzy_nav.compare import DEFAULT_COURSES  # noqa: PLC0415 - light (no numpy work)
+    from hrbr_fuzzy_nav.comparison import DEFAULT_COURSES  # noqa: PLC0415 - light (no numpy work)
 
     parser = subparsers.add_parser(
         'compare',
@@ -105,7 +105,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 def compare_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav compare``."""
-    from hrbr_fuzzy_nav.compare import (  # noqa: PLC0415 - heavy imports after parsing
+    from hrbr_fuzzy_nav.comparison import (  # noqa: PLC0415 - heavy imports after parsing
         CompareSettings,
         open_executor,
         run_compare,
