@@ -67,13 +67,13 @@ LATCHED = QoSProfile(
 STOP_REPEATS = 3
 """How many zero commands are sent on every transition into a stop and at shutdown."""
 ODOM_QUEUE_DEPTH = 1000
-MAX_DRAIN = 100
-"""At most this many queued odometry messages are answered in one wake before timers and
-services get their turn."""
 """Odometry subscription depth: 1 s of 1 kHz odometry, so a scheduler or GC stall of the node
 shorter than that delays messages instead of dropping them (latency grows only while a backlog
 exists). A depth of 100 lost messages at 1 kHz on a loaded 2-core machine
 (``docs/performance.md``)."""
+MAX_DRAIN = 100
+"""At most this many queued odometry messages are answered in one wake before timers and
+services get their turn."""
 
 
 class ControllerNode(Node):
