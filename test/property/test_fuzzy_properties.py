@@ -11,20 +11,16 @@ import numpy as np
 import pytest
 
 from hrbr_fuzzy_nav.control.fuzzy.fis import (
-    AGG_METHODS,
-    AND_METHODS,
-    IMP_METHODS,
-    OR_METHODS,
-    FuzzyRule,
     FuzzySystem,
-    FuzzyVariable,
     format_fis,
     parse_fis,
 )
 from hrbr_fuzzy_nav.control.fuzzy.hierarchy import load_shipped_controller
 from hrbr_fuzzy_nav.control.fuzzy.inference import CompiledFis, evaluate_reference
-from hrbr_fuzzy_nav.control.fuzzy.membership import MF_KINDS, MembershipFunction
+from hrbr_fuzzy_nav.control.fuzzy.membership import MembershipFunction
 from hrbr_fuzzy_nav.errors import FisError
+
+from .strategies import fuzzy_systems, membership_functions
 
 SHIPPED = load_shipped_controller()
 COMPILED = CompiledFis(SHIPPED)
@@ -51,23 +47,6 @@ def test_output_finite_and_inside_output_range_for_any_finite_input(x: list[floa
     lo, hi = SHIPPED.outputs[0].range
     assert math.isfinite(value)
     assert lo <= value <= hi  # a centroid of a non-negative set on [lo, hi]
-
-
-@st.composite
-def membership_functions(draw: st.DrawFn) -> MembershipFunction:
-    kind = draw(st.sampled_from(MF_KINDS))
-    number = st.floats(min_value=-1e3, max_value=1e3, allow_nan=False)
-    if kind == 'trapmf':
-        params = tuple(sorted(draw(st.lists(number, min_size=4, max_size=4))))
-    elif kind == 'trimf':
-        params = tuple(sorted(draw(st.lists(number, min_size=3, max_size=3))))
-    elif kind == 'gaussmf':
-        params = (draw(number.filter(lambda v: abs(v) > 1e-6)), draw(number))
-    else:
-        width = draw(number.filter(lambda v: abs(v) > 1e-6))
-        slope = draw(st.floats(min_value=0.1, max_value=10.0))
-        params = (width, slope, draw(number))
-    return MembershipFunction('t', kind, params)
 
 
 @given(membership_functions(), st.floats(min_value=-1e4, max_value=1e4, allow_nan=False))
@@ -158,48 +137,6 @@ def test_angles_beyond_the_single_precision_pi_fire_nothing() -> None:
 
 
 # ----------------------------------------------------------------------------- .fis round trip
-
-printable_name = st.text(
-    alphabet=st.characters(
-        blacklist_categories=('Cc', 'Cf', 'Cs', 'Co', 'Cn', 'Zl', 'Zp', 'Zs'),
-        blacklist_characters="'",
-    )
-    | st.just(' '),
-    max_size=12,
-)
-param = st.floats(min_value=-1e12, max_value=1e12, allow_nan=False)
-
-
-@st.composite
-def fuzzy_variables(draw: st.DrawFn) -> FuzzyVariable:
-    lo, hi = sorted(draw(st.lists(param, min_size=2, max_size=2, unique=True)))
-    terms = []
-    for _ in range(draw(st.integers(min_value=1, max_value=4))):
-        term = draw(membership_functions())
-        terms.append(replace(term, name=draw(printable_name)))
-    return FuzzyVariable(draw(printable_name), (lo, hi), tuple(terms))
-
-
-@st.composite
-def fuzzy_systems(draw: st.DrawFn) -> FuzzySystem:
-    inputs = tuple(draw(st.lists(fuzzy_variables(), min_size=0, max_size=3)))
-    outputs = tuple(draw(st.lists(fuzzy_variables(), min_size=1, max_size=2)))
-    rules = []
-    for _ in range(draw(st.integers(min_value=0, max_value=6))):
-        antecedent = tuple(draw(st.integers(-len(v.terms), len(v.terms))) for v in inputs)
-        consequent = tuple(draw(st.integers(-len(v.terms), len(v.terms))) for v in outputs)
-        weight = draw(st.floats(min_value=0.0, max_value=1.0))
-        rules.append(FuzzyRule(antecedent, consequent, weight, draw(st.sampled_from((1, 2)))))
-    return FuzzySystem(
-        name=draw(printable_name),
-        and_method=draw(st.sampled_from(AND_METHODS)),
-        or_method=draw(st.sampled_from(OR_METHODS)),
-        imp_method=draw(st.sampled_from(IMP_METHODS)),
-        agg_method=draw(st.sampled_from(AGG_METHODS)),
-        inputs=inputs,
-        outputs=outputs,
-        rules=tuple(rules),
-    )
 
 
 @settings(max_examples=100)

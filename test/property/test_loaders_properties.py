@@ -23,21 +23,12 @@ import numpy as np
 import pytest
 import yaml
 
-from hrbr_fuzzy_nav.control.fuzzy.fis import (
-    AGG_METHODS,
-    AND_METHODS,
-    IMP_METHODS,
-    OR_METHODS,
-    FuzzyRule,
-    FuzzySystem,
-    FuzzyVariable,
-    read_fis,
-    write_fis,
-)
-from hrbr_fuzzy_nav.control.fuzzy.membership import MF_KINDS, MembershipFunction
+from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem, read_fis, write_fis
 from hrbr_fuzzy_nav.errors import CourseError, FisError, InputError
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
+
+from .strategies import fuzzy_systems
 
 if TYPE_CHECKING:
     from pathlib import Path
@@ -184,72 +175,9 @@ def test_random_bytes_as_a_course_raise_course_error(scratch: Path, data: bytes)
 
 # ----------------------------------------------------------------------------- .fis files
 
-names = st.text(
-    alphabet=st.characters(
-        blacklist_categories=('Cc', 'Cf', 'Cs', 'Co', 'Cn', 'Zl', 'Zp'), blacklist_characters="'"
-    ),
-    max_size=10,
-).filter(lambda s: s == s.strip() and s.isprintable())  # what write_fis can represent
-# Wide magnitudes, so the writer's shortest-repr numbers are tested through a real file.
-fis_number = st.one_of(
-    st.floats(min_value=-1e3, max_value=1e3, allow_nan=False),
-    st.floats(min_value=-1e300, max_value=1e300, allow_nan=False),
-    st.integers(-(10**6), 10**6).map(float),
-)
-
-
-@st.composite
-def terms(draw: st.DrawFn) -> MembershipFunction:
-    kind = draw(st.sampled_from(MF_KINDS))
-    if kind in ('trapmf', 'trimf'):
-        size = 4 if kind == 'trapmf' else 3
-        params = tuple(sorted(draw(st.lists(fis_number, min_size=size, max_size=size))))
-    elif kind == 'gaussmf':
-        params = (draw(fis_number.filter(lambda v: abs(v) > 1e-6)), draw(fis_number))
-    else:
-        params = (
-            draw(fis_number.filter(lambda v: abs(v) > 1e-6)),
-            draw(st.floats(min_value=0.1, max_value=10.0)),
-            draw(fis_number),
-        )
-    return MembershipFunction(draw(names), kind, params)
-
-
-@st.composite
-def variables(draw: st.DrawFn) -> FuzzyVariable:
-    low, high = sorted(draw(st.lists(fis_number, min_size=2, max_size=2, unique=True)))
-    return FuzzyVariable(
-        draw(names), (low, high), tuple(draw(st.lists(terms(), min_size=1, max_size=4)))
-    )
-
-
-@st.composite
-def systems(draw: st.DrawFn) -> FuzzySystem:
-    inputs = tuple(draw(st.lists(variables(), min_size=0, max_size=3)))
-    outputs = tuple(draw(st.lists(variables(), min_size=1, max_size=2)))
-    rules = [
-        FuzzyRule(
-            tuple(draw(st.integers(-len(v.terms), len(v.terms))) for v in inputs),
-            tuple(draw(st.integers(-len(v.terms), len(v.terms))) for v in outputs),
-            draw(st.floats(min_value=0.0, max_value=1.0)),
-            draw(st.sampled_from((1, 2))),
-        )
-        for _ in range(draw(st.integers(0, 5)))
-    ]
-    return FuzzySystem(
-        name=draw(names),
-        and_method=draw(st.sampled_from(AND_METHODS)),
-        or_method=draw(st.sampled_from(OR_METHODS)),
-        imp_method=draw(st.sampled_from(IMP_METHODS)),
-        agg_method=draw(st.sampled_from(AGG_METHODS)),
-        inputs=inputs,
-        outputs=outputs,
-        rules=tuple(rules),
-    )
-
 
 @settings(max_examples=100)
-@given(systems())
+@given(fuzzy_systems())
 def test_write_fis_then_read_fis_round_trips_every_file_exactly(
     scratch: Path, system: FuzzySystem
 ) -> None:
@@ -282,7 +210,7 @@ def test_random_bytes_as_a_fis_raise_fis_error(scratch: Path, data: bytes) -> No
 
 @settings(max_examples=100)
 @given(
-    systems(),
+    fuzzy_systems(),
     st.lists(st.tuples(st.integers(0, 10**6), st.sampled_from(('drop', 'dup', 'cut', 'edit')))),
     st.text(max_size=12),
 )

@@ -1,0 +1,1 @@
+"""Property tests: a package so the test modules can share ``strategies`` (importlib mode)."""
