@@ -19,9 +19,12 @@ which the tracker reports the course complete (all samples if it never does). Ov
 
 ``completion_time_s`` = t(first complete sample) − t_start, where t_start is the time of the
 first command with non-zero linear velocity when commands are given (else the first sample);
-NaN when the course was not completed. Over all commands: ``saturation_fraction`` (share with
-|ω| ≥ ``max_angular_velocity`` − 1e-9) and ``mean_abs_angular_accel_radps2`` (mean |Δω/Δt| over
-consecutive commands with Δt > 0); NaN without commands (or with fewer than two for the latter).
+NaN when the course was not completed. Over the commands up to the end of the scored window
+(all of them when the course was not completed; the stops sent after completion are not part
+of the run): ``saturation_fraction`` (share with |ω| ≥ ``max_angular_velocity`` − 1e-9) and
+``mean_abs_angular_accel_radps2`` (mean |Δω/Δt| over consecutive commands with Δt > 0, in the
+time base of the samples: simulated time for a simulated run); NaN without commands (or with
+fewer than two for the latter).
 :meth:`Score.to_dict` turns NaN into None (JSON null).
 """
 
@@ -285,10 +288,13 @@ def score(
         moving = np.flatnonzero(commands.linear_vel != 0.0)
         if moving.size:
             t_start = float(commands.t_s[moving[0]])
-        omega = commands.angular_vel
+        # The commands of the scored window: those sent after completion (the stop and its
+        # repeats, while the recorder still runs) are not part of the run.
+        in_window = commands.t_s <= t_s[-1] if completed else np.ones(len(commands), bool)
+        omega = commands.angular_vel[in_window]
         saturated = np.abs(omega) >= max_angular_velocity - SATURATION_TOLERANCE_RADPS
-        saturation = float(np.mean(saturated))
-        dt = np.diff(commands.t_s)
+        saturation = float(np.mean(saturated)) if omega.size else math.nan
+        dt = np.diff(commands.t_s[in_window])
         ok = dt > 0.0
         if np.any(ok):
             mean_accel = float(np.mean(np.abs(np.diff(omega)[ok] / dt[ok])))

@@ -47,6 +47,8 @@ from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
 if TYPE_CHECKING:
     from collections.abc import Iterator, Mapping, Sequence
 
+    import numpy.typing as npt
+
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.metrics import Score
     from hrbr_fuzzy_nav.plotting import PlotRun
@@ -66,6 +68,8 @@ TWIST_TYPE = 'geometry_msgs/msg/Twist'
 TWIST_STAMPED_TYPE = 'geometry_msgs/msg/TwistStamped'
 COMMAND_TYPES = (TWIST_TYPE, TWIST_STAMPED_TYPE)
 """Message types accepted as the command topic."""
+CLOCK_TOPIC = '/clock'
+"""A bag holding this topic was recorded in simulation: its clock is the simulated one."""
 
 _DECODED_TYPES = frozenset({ODOMETRY_TYPE, *COMMAND_TYPES})
 _MCAP_MAGIC = b'\x89MCAP0\r\n'
@@ -234,7 +238,9 @@ def read_bag(
         )
         warnings.extend(command_warnings)
         if commands is not None and cmd_from_log and time_source == 'header':
-            commands = _to_odometry_clock(commands, odom_log_s, trajectory.t_s)
+            commands = _to_odometry_clock(
+                commands, odom_log_s, trajectory.t_s, simulated=CLOCK_TOPIC in raw.topics
+            )
     return BagData(
         path=bag_path,
         trajectory=trajectory,
@@ -805,22 +811,105 @@ def _decode_commands(
 
 
 def _to_odometry_clock(
-    commands: CommandLog, odom_log_s: FloatArray, odom_header_s: FloatArray
+    commands: CommandLog,
+    odom_log_s: FloatArray,
+    odom_header_s: FloatArray,
+    *,
+    simulated: bool = False,
 ) -> CommandLog:
     """Put log-timed commands (plain Twist) on the odometry header clock.
 
-    In simulation the odometry is stamped in simulated time while the recorder logs wall time;
-    on a robot the two clocks may also differ. Each command is placed after the last odometry
-    sample logged before it by the log time elapsed since that sample, at most up to the next
-    sample's stamp: a controller answering each pose lands just after that pose, a free-running
-    one keeps its spacing. Commands before the first sample keep the first sample's offset.
+    In simulation (the bag holds ``/clock``) the odometry is stamped in simulated time while
+    the recorder logs wall time, and wall time says nothing about simulated time (a lockstep
+    run goes as fast as the processes allow): each command is placed at the stamp of the
+    odometry sample it answers, as an in-process run times it, found by
+    :func:`_align_to_samples`. On a robot (no ``/clock``) wall time is physical time: each
+    command is placed after the last odometry sample logged before it by the log time elapsed
+    since that sample, at most up to the next sample's stamp (a controller answering each
+    pose lands just after that pose, a free-running one keeps its spacing). Commands logged
+    before the first sample keep the first sample's offset.
     """
     idx = np.searchsorted(odom_log_s, commands.t_s, side='right') - 1
     prev = np.maximum(idx, 0)
-    nxt = np.minimum(prev + 1, len(odom_header_s) - 1)
-    elapsed_s = commands.t_s - odom_log_s[prev]
-    gap_s = np.where(nxt > prev, odom_header_s[nxt] - odom_header_s[prev], np.inf)
-    placed = odom_header_s[prev] + np.minimum(elapsed_s, gap_s)
     before = commands.t_s + (odom_header_s[0] - odom_log_s[0])
-    t_s = np.maximum.accumulate(np.where(idx < 0, before, placed))
+    if simulated:
+        answered = idx >= 0
+        same = np.zeros(len(commands), dtype=bool)
+        same[1:] = (np.diff(commands.linear_vel) == 0.0) & (np.diff(commands.angular_vel) == 0.0)
+        slots = _align_to_samples(idx[answered], same[answered], len(odom_header_s))
+        placed = np.array(before)
+        placed[answered] = odom_header_s[slots]
+        t_s = np.maximum.accumulate(placed)
+    else:
+        nxt = np.minimum(prev + 1, len(odom_header_s) - 1)
+        elapsed_s = commands.t_s - odom_log_s[prev]
+        gap_s = np.where(nxt > prev, odom_header_s[nxt] - odom_header_s[prev], np.inf)
+        placed = odom_header_s[prev] + np.minimum(elapsed_s, gap_s)
+        t_s = np.maximum.accumulate(np.where(idx < 0, before, placed))
     return CommandLog(t_s=t_s, linear_vel=commands.linear_vel, angular_vel=commands.angular_vel)
+
+
+_SHIFTS = (-1, 0, 1)
+_SHIFT_COST = 0.01
+_SHARED_SAMPLE_COST = 1.0
+_REPEAT_SHARED_COST = 0.1
+_SKIPPED_SAMPLE_COST = 1.0
+
+
+def _align_to_samples(
+    last_logged: npt.NDArray[np.intp], repeats: npt.NDArray[np.bool_], n_samples: int
+) -> npt.NDArray[np.intp]:
+    """The odometry sample each command answers, from the last sample logged before it.
+
+    The recorder takes its messages from several subscriptions, so the order in which it logs
+    an odometry sample and the command answering it can swap: a command can be logged just
+    after the *next* sample (the simulator, in lockstep, steps as soon as it has the command)
+    or, less often, before the sample it answers. Each command is moved by at most one sample
+    from ``last_logged`` so that, in order, as few commands as possible share a sample or skip
+    one (dynamic programming over the three shifts; a shared or skipped sample costs 1, a
+    sample shared by a repeat of the same command 0.1, a shift only 0.01, so that a run of
+    swapped commands is shifted as a whole): a controller answering every pose gets one
+    command per sample, and the repeats of a stop keep sharing one.
+
+    Args:
+        last_logged: per command, in log order, the index of the last odometry sample logged
+            before it (≥ 0).
+        repeats: per command, whether it repeats the previous one (same v and ω).
+        n_samples: the number of odometry samples.
+
+    Returns:
+        Per command, the index of its sample, non-decreasing, in [0, n_samples).
+    """
+    n = len(last_logged)
+    out = np.zeros(n, dtype=np.intp)
+    if n == 0:
+        return out
+    base = last_logged.tolist()
+    shared_cost = [_REPEAT_SHARED_COST if r else _SHARED_SAMPLE_COST for r in repeats.tolist()]
+    cost: list[list[float]] = [[math.inf] * 3 for _ in range(n)]
+    back = [[0] * 3 for _ in range(n)]
+    for s, shift in enumerate(_SHIFTS):
+        if 0 <= base[0] + shift < n_samples:
+            cost[0][s] = _SHIFT_COST * abs(shift)
+    for j in range(1, n):
+        for s, shift in enumerate(_SHIFTS):
+            slot = base[j] + shift
+            if not 0 <= slot < n_samples:
+                continue
+            for p, prev_shift in enumerate(_SHIFTS):
+                prev_slot = base[j - 1] + prev_shift
+                if cost[j - 1][p] == math.inf or slot < prev_slot:
+                    continue
+                total = cost[j - 1][p] + _SHIFT_COST * abs(shift)
+                if slot == prev_slot:
+                    total += shared_cost[j]
+                elif slot > prev_slot + 1:
+                    total += _SKIPPED_SAMPLE_COST
+                if total < cost[j][s]:
+                    cost[j][s] = total
+                    back[j][s] = p
+    s = min(range(3), key=lambda k: cost[n - 1][k])
+    for j in range(n - 1, -1, -1):
+        out[j] = base[j] + _SHIFTS[s]
+        s = back[j][s]
+    return out

@@ -31,6 +31,9 @@ POSE_METRICS = (
     'path_length_m',
     'n_scored',
 )
+COMMAND_METRICS = ('mean_abs_angular_accel_radps2', 'saturation_fraction')
+"""Metrics of the commands: computed in simulated time on the commands up to completion, so
+a lockstep run across processes gives the in-process run's numbers (issue 9)."""
 LATCHED = QoSProfile(
     depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
 )
@@ -56,7 +59,7 @@ def test_lockstep_across_processes_equals_the_in_process_run(
     logs = {p.stem: p.read_text(encoding='utf-8') for p in (tmp_path / 'run').glob('*.log')}
     assert 'lockstep: no command in time' not in logs['jackal_sim'], logs['jackal_sim']
     assert 'stopping the robot' not in logs['hrbr_controller'], logs['hrbr_controller']
-    for key in POSE_METRICS:
+    for key in (*POSE_METRICS, *COMMAND_METRICS):
         assert result.score[key] == pytest.approx(local[key], rel=0.0, abs=1e-6), key
     # A plain Twist has only the evaluator's receive time, placed on the sim clock after the
     # odometry received before it; in a fast lockstep run the next odometry can reach the

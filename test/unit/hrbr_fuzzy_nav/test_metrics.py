@@ -138,6 +138,22 @@ def test_angular_acceleration_skips_repeated_time_stamps() -> None:
     assert result.mean_abs_angular_accel_radps2 == pytest.approx(1.0)
 
 
+def test_commands_after_completion_are_not_part_of_the_run() -> None:
+    # Complete at x = 5.25 (t = 3): the stop there counts, the repeats after it do not.
+    x = [0.0, 2.0, 4.0, 5.25, 5.5]
+    commands = CommandLog(
+        t_s=np.array([0.0, 1.0, 2.0, 3.0, 3.001, 3.002, 4.0]),
+        linear_vel=np.array([2.0, 2.0, 2.0, 0.0, 0.0, 0.0, 0.0]),
+        angular_vel=np.array([4.0, 2.0, 4.0, 0.0, 0.0, 0.0, 0.0]),
+    )
+    result = score(_trajectory(x, [0.0] * 5), LINE, speed_mps=2.0, commands=commands)
+    assert result.completed
+    assert result.n_scored == 4
+    # |Δω| / Δt = 2, 2, 4 over the four commands up to t = 3; saturated: 2 of 4.
+    assert result.mean_abs_angular_accel_radps2 == pytest.approx(8.0 / 3.0)
+    assert result.saturation_fraction == pytest.approx(0.5)
+
+
 def test_no_or_one_command_gives_nan_and_json_null() -> None:
     result = score(_trajectory([0.0], [0.0]), LINE, speed_mps=2.0)
     assert math.isnan(result.saturation_fraction)

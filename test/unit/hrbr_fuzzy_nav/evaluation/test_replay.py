@@ -559,3 +559,23 @@ def test_log_timed_commands_move_onto_a_simulated_odometry_clock() -> None:
     moved = _to_odometry_clock(commands, odom_log_s, odom_header_s)
     np.testing.assert_allclose(moved.t_s, [-0.001, 0.001, 0.021, 0.0411], atol=1e-9)
     np.testing.assert_array_equal(moved.linear_vel, commands.linear_vel)
+
+
+def test_in_simulation_commands_take_the_stamp_of_the_pose_they_answer() -> None:
+    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+
+    # Lockstep: sim time 0.02 s per sample, wall time anything. The command answering sample 1
+    # was logged after sample 2 (the simulator stepped on it at once) and the one answering
+    # sample 4 before sample 4 itself: the recorder's subscriptions swap their order. Then the
+    # stop at completion (sample 5) and two repeats of it.
+    odom_log_s = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    odom_header_s = 0.02 * np.arange(7)
+    cmd_log_s = np.array([0.1, 2.1, 2.2, 3.1, 3.9, 5.1, 5.15, 5.2, 6.1])
+    omega = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.0, 0.0, 0.0, 0.0])
+    commands = CommandLog(t_s=cmd_log_s, linear_vel=np.sign(omega), angular_vel=omega)
+    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
+    expected = 0.02 * np.array([0, 1, 2, 3, 4, 5, 5, 5, 6])
+    np.testing.assert_allclose(moved.t_s, expected, atol=1e-12)
+    # Without /clock (a robot) the log time elapsed since the pose is kept.
+    kept = _to_odometry_clock(commands, odom_log_s, odom_header_s)
+    assert kept.t_s[1] == pytest.approx(0.04 + 0.02)
