@@ -9,7 +9,7 @@
   ros__parameters:
     law: hrbr_fuzzy                 # or pure_pursuit
     course: course2_c               # a shipped course name or a course YAML path
-    linear_velocity: 2.0            # m/s (the Jackal's limit)
+    linear_velocity: 2.0            # m/s, at most 2.0 (the Jackal's limit); 0 = the course's speed
     max_angular_velocity: 4.0       # rad/s (the Jackal's limit)
     lookahead_distance: 0.5         # m, pure pursuit
     far_point_k: 0.95

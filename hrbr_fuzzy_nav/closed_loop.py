@@ -188,7 +188,7 @@ def run_closed_loop(
     lockstep: bool = True,
     real_time_factor: float = 0.0,
     domain_id: int | None = None,
-    speed_mps: float = 2.0,
+    speed_mps: float | None = None,
     max_angular_velocity: float = 4.0,
     lookahead_distance: float = 0.5,
     far_point_k: float = 0.95,
@@ -210,7 +210,9 @@ def run_closed_loop(
         lockstep: the simulator waits for each command (deterministic).
         real_time_factor: simulator pacing; 0 = as fast as possible.
         domain_id: ROS domain; derived from the process id if None.
-        speed_mps: commanded speed [m/s].
+        speed_mps: commanded speed [m/s]; the course's ``speed`` if None. Resolved and
+            checked here by :func:`~hrbr_fuzzy_nav.params.resolve_speed` and handed to both the
+            controller and the evaluator, so all three processes use the same speed.
         max_angular_velocity: ω limit [rad/s].
         lookahead_distance: pure pursuit lookahead [m].
         far_point_k: far point factor [1].
@@ -223,9 +225,14 @@ def run_closed_loop(
         log: where to write progress lines (None: quiet).
 
     Raises:
-        InputError: ``out_dir`` exists already and is not empty.
+        InputError: ``out_dir`` exists already and is not empty; the course cannot be loaded;
+            the speed is out of range.
         HrbrFuzzyNavError: a node failed or the run timed out.
     """
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415 - light on use
+    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
+
+    speed = resolve_speed(speed_mps, course=load_course(course))
     if out_dir.exists() and any(out_dir.iterdir()):
         msg = f'{out_dir}: output folder exists and is not empty'
         raise InputError(msg)
@@ -247,7 +254,7 @@ def run_closed_loop(
         'hrbr_controller': {
             'law': law,
             'course': course,
-            'linear_velocity': speed_mps,
+            'linear_velocity': speed,
             'max_angular_velocity': max_angular_velocity,
             'lookahead_distance': lookahead_distance,
             'far_point_k': far_point_k,
@@ -257,7 +264,7 @@ def run_closed_loop(
             'bag_path': str(bag_path),
             'course': course,
             'law': law,
-            'linear_velocity': speed_mps,
+            'linear_velocity': speed,
             'max_angular_velocity': max_angular_velocity,
             'far_point_k': far_point_k,
             'time_limit': time_limit_s,

@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.params import LawParams
+from hrbr_fuzzy_nav.params import LawParams, resolve_speed
 
 if TYPE_CHECKING:
     import argparse
@@ -89,7 +89,8 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
 
     Raises:
         CourseError: the course cannot be loaded.
-        ParamError: a law parameter is out of range.
+        ParamError: a law parameter (or the speed asked for) is out of range.
+        CourseError: also when the course's speed is out of range.
         SimConfigError: a vehicle parameter is invalid.
     """
     from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415 - keeps imports light
@@ -98,7 +99,7 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     course = load_course(spec.course_name)
-    speed_mps = course.speed_mps if spec.speed_mps is None else spec.speed_mps
+    speed_mps = resolve_speed(spec.speed_mps, course=course)
     params = LawParams(
         linear_velocity=speed_mps,
         max_angular_velocity=spec.max_angular_velocity,

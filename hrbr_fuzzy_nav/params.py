@@ -3,16 +3,34 @@
 The schema is the single place that gives each parameter its default, unit, range and
 description; the CLI, course files and the ROS parameter layer all validate through
 :func:`validate_law_params`.
+
+The commanded speed of a run is resolved and checked in one place, :func:`resolve_speed`:
+the speed asked for (``--speed`` of ``run``, ``closed-loop``, ``score``; the node parameter
+``linear_velocity``) or, when none is, the course file's ``speed``. Every path calls it: the
+in-process run, ``compare``, ``closed-loop`` (which hands the resolved speed to the controller
+and the evaluator), the controller and evaluator nodes, and bag scoring.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 import math
+from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.errors import ParamError
+from hrbr_fuzzy_nav.errors import CourseError, ParamError
 
-__all__ = ['LAW_NAMES', 'LAW_PARAM_SCHEMA', 'LawParams', 'ParamSpec', 'validate_law_params']
+if TYPE_CHECKING:
+    from hrbr_fuzzy_nav.geometry.course import Course
+
+__all__ = [
+    'LAW_NAMES',
+    'LAW_PARAM_SCHEMA',
+    'MAX_SPEED_MPS',
+    'LawParams',
+    'ParamSpec',
+    'resolve_speed',
+    'validate_law_params',
+]
 
 LAW_NAMES: tuple[str, ...] = ('hrbr_fuzzy', 'pure_pursuit')
 """The names by which a law is chosen (CLI ``--law``, node parameter ``law``)."""
@@ -103,3 +121,44 @@ def validate_law_params(params: LawParams) -> None:
     if not isinstance(textbook, bool):
         msg = f'use_textbook_pure_pursuit must be a bool, got {textbook!r}'
         raise ParamError(msg)
+
+
+MAX_SPEED_MPS: float = next(p.max_value for p in LAW_PARAM_SCHEMA if p.name == 'linear_velocity')
+"""The highest commanded speed accepted anywhere [m/s]: the Jackal's limit (PAPER.md §1)."""
+
+
+def resolve_speed(requested: float | None, *, course: Course, option: str = '--speed') -> float:
+    """Return the commanded speed of a run: ``requested``, or the course's when it is None.
+
+    The one resolution and validation of the speed (module docstring): it must be a finite
+    number in (0, :data:`MAX_SPEED_MPS`] m/s.
+
+    Args:
+        requested: the speed asked for [m/s]; None for the course's ``speed``.
+        course: the course driven (its file names the field in a message).
+        option: how the user gave ``requested`` (``--speed``, ``linear_velocity``), for messages.
+
+    Returns:
+        The speed [m/s].
+
+    Raises:
+        ParamError: ``requested`` is out of range; the message names ``option``.
+        CourseError: the course's speed is out of range; the message names the course file
+            and its field ``speed``.
+    """
+    error: type[ParamError | CourseError]
+    if requested is None:
+        value: object = course.speed_mps
+        where = str(course.source) if course.source is not None else f'course {course.name}'
+        prefix, error = f'{where}: speed', CourseError
+    else:
+        value, prefix, error = requested, option, ParamError
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, float))
+        or not math.isfinite(value)
+        or not 0.0 < value <= MAX_SPEED_MPS
+    ):
+        msg = f'{prefix}: must be a speed in (0, {MAX_SPEED_MPS:g}] m/s, got {value!r}'
+        raise error(msg)
+    return float(value)

@@ -11,7 +11,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
-from hrbr_fuzzy_nav.errors import InputError, ParamError
+from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
 if TYPE_CHECKING:
@@ -56,7 +56,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar='R',
         help='free-running at real-time factor R instead of lockstep',
     )
-    parser.add_argument('--speed', type=float, default=2.0, help='linear velocity [m/s]')
+    parser.add_argument(
+        '--speed',
+        type=float,
+        default=None,
+        help="commanded speed [m/s] (default: the course file's speed)",
+    )
     parser.add_argument(
         '--delay',
         type=float,
@@ -90,11 +95,10 @@ def check_arguments(args: argparse.Namespace) -> None:
         InputError: a number out of range, an unloadable course, or an ``--out`` that is not
             a folder; the message names the option.
     """
-    from hrbr_fuzzy_nav.control.settings import ControllerSettings  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
 
     for option, value, low, low_ok in (
-        ('--speed', args.speed, 0.0, False),
         ('--rate', args.rate, 0.0, True),
         ('--delay', args.delay, 0.0, True),
         ('--timeout', args.timeout, 0.0, False),
@@ -105,17 +109,12 @@ def check_arguments(args: argparse.Namespace) -> None:
             relation = '>=' if low_ok else '>'
             msg = f'{option}: must be a finite number {relation} {low:g}, got {value!r}'
             raise InputError(msg)
-    try:
-        ControllerSettings().with_values({'linear_velocity': args.speed})
-    except ParamError as err:
-        msg = f'--speed: {err}'
-        raise ParamError(msg) from None
+    resolve_speed(args.speed, course=load_course(args.course))
     if args.domain_id is not None and not 0 <= args.domain_id <= MAX_DOMAIN_ID:
         msg = f'--domain-id: must be in [0, {MAX_DOMAIN_ID}], got {args.domain_id}'
         raise InputError(msg)
     if args.out is not None:
         check_output_dir(args.out, '--out')
-    load_course(args.course)
 
 
 def closed_loop_command(args: argparse.Namespace) -> int:

@@ -104,21 +104,19 @@ def score_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav score``."""
     from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415 - lazy import
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
 
-    for option, value in (
-        ('--speed', args.speed),
-        ('--max-angular-velocity', args.max_angular_velocity),
-    ):
-        if value is not None and not (math.isfinite(value) and value > 0.0):
-            msg = f'{option}: must be a finite number > 0, got {value!r}'
-            raise InputError(msg)
+    value = args.max_angular_velocity
+    if not (math.isfinite(value) and value > 0.0):
+        msg = f'--max-angular-velocity: must be a finite number > 0, got {value!r}'
+        raise InputError(msg)
     if not (math.isfinite(args.far_point_k) and 0.0 <= args.far_point_k <= 1.0):
         msg = f'--far-point-k: must be a finite number in [0, 1], got {args.far_point_k!r}'
         raise InputError(msg)
     if args.plot is not None:
         check_output_file(args.plot, '--plot', make_parents=True)
     course = load_course(args.course)
-    speed_mps = course.speed_mps if args.speed is None else float(args.speed)
+    speed_mps = resolve_speed(args.speed, course=course)
     score, bag = score_bag(
         args.bag,
         course=course,

@@ -14,7 +14,13 @@ import math
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.errors import InputError, ParamError
-from hrbr_fuzzy_nav.params import LAW_NAMES, LAW_PARAM_SCHEMA, LawParams
+from hrbr_fuzzy_nav.params import (
+    LAW_NAMES,
+    LAW_PARAM_SCHEMA,
+    MAX_SPEED_MPS,
+    LawParams,
+    resolve_speed,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
@@ -48,9 +54,17 @@ CONTROLLER_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
     SettingSpec('law', 'hrbr_fuzzy', 'control law', choices=LAW_NAMES),
     SettingSpec('course', 'course2_c', 'shipped course name or course YAML path'),
     SettingSpec('fis_file', '', '.fis file for hrbr_fuzzy; empty = the shipped controller'),
+    SettingSpec(
+        'linear_velocity',
+        0.0,
+        f"commanded speed [m/s], at most {MAX_SPEED_MPS:g}; 0 = the course file's speed",
+        0.0,
+        MAX_SPEED_MPS,
+    ),
     *(
         SettingSpec(p.name, p.default, f'{p.description} [{p.unit}]', p.min_value, p.max_value)
         for p in LAW_PARAM_SCHEMA
+        if p.name != 'linear_velocity'
     ),
     SettingSpec('use_textbook_pure_pursuit', False, 'ω = v·2 sin α / L_d (not the paper)'),
     SettingSpec(
@@ -94,7 +108,7 @@ class ControllerSettings:
     law: str = 'hrbr_fuzzy'
     course: str = 'course2_c'
     fis_file: str = ''
-    linear_velocity: float = 2.0
+    linear_velocity: float = 0.0
     max_angular_velocity: float = 4.0
     lookahead_distance: float = 0.5
     far_point_k: float = 0.95
@@ -124,10 +138,19 @@ class ControllerSettings:
             check_setting(spec, value)
         return replace(self, **values)  # type: ignore[arg-type]
 
-    def law_params(self) -> LawParams:
-        """Return the law's parameters (validated by :class:`LawParams`)."""
+    def speed_mps(self, course: Course) -> float:
+        """Return the commanded speed on ``course``: ``linear_velocity``, or (0) the course's.
+
+        Raises:
+            ParamError: naming ``linear_velocity``; CourseError: naming the course's ``speed``.
+        """
+        requested = self.linear_velocity if self.linear_velocity > 0.0 else None
+        return resolve_speed(requested, course=course, option='linear_velocity')
+
+    def law_params(self, speed_mps: float) -> LawParams:
+        """Return the law's parameters at ``speed_mps`` (validated by :class:`LawParams`)."""
         return LawParams(
-            linear_velocity=self.linear_velocity,
+            linear_velocity=speed_mps,
             max_angular_velocity=self.max_angular_velocity,
             lookahead_distance=self.lookahead_distance,
             far_point_k=self.far_point_k,
@@ -178,8 +201,11 @@ def build_controller(settings: ControllerSettings) -> tuple[Course, Supervisor]:
     except InputError as err:
         msg = f'course: {err}'
         raise type(err)(msg) from None
+    speed_mps = settings.speed_mps(course)
     try:
-        law = make_law(settings.law, settings.law_params(), fis_path=settings.fis_file or None)
+        law = make_law(
+            settings.law, settings.law_params(speed_mps), fis_path=settings.fis_file or None
+        )
     except InputError as err:
         field = 'fis_file' if settings.fis_file and settings.law == 'hrbr_fuzzy' else 'law'
         msg = f'{field}: {err}'

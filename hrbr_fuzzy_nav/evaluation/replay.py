@@ -43,6 +43,7 @@ from rosbags.typesys import Stores, get_typestore
 from hrbr_fuzzy_nav.errors import BagError, BagInputError
 from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
 from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
+from hrbr_fuzzy_nav.params import resolve_speed
 
 if TYPE_CHECKING:
     from collections.abc import Iterator, Mapping, Sequence
@@ -297,7 +298,7 @@ def score_bag(
     result = score(
         bag.trajectory,
         course.waypoints,
-        speed_mps=course.speed_mps if speed_mps is None else speed_mps,
+        speed_mps=resolve_speed(speed_mps, course=course, option='speed_mps'),
         commands=bag.commands,
         max_angular_velocity=max_angular_velocity,
         far_point_k=far_point_k,

@@ -116,7 +116,7 @@ class ControllerNode(Node):
         self.get_logger().info(
             f'law {self.settings.law} on course {self.course.name} '
             f'({len(self.course.waypoints)} waypoints, {self.course.length_m:.2f} m), '
-            f'v = {self.settings.linear_velocity} m/s'
+            f'v = {self.settings.speed_mps(self.course)} m/s'
         )
 
     # -- time and logging -------------------------------------------------------------

@@ -33,6 +33,7 @@ from std_msgs.msg import String
 
 from hrbr_fuzzy_nav.control.settings import SettingSpec
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
+from hrbr_fuzzy_nav.params import MAX_SPEED_MPS, resolve_speed
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
 
@@ -51,10 +52,10 @@ EVALUATOR_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
     SettingSpec('law', '', 'law name, for the record only', read_only=True),
     SettingSpec(
         'linear_velocity',
-        2.0,
-        'commanded speed, for the paper CCT [m/s]',
-        0.01,
-        10.0,
+        0.0,
+        "commanded speed, for the paper CCT [m/s]; 0 = the course file's speed",
+        0.0,
+        MAX_SPEED_MPS,
         read_only=True,
     ),
     SettingSpec(
@@ -108,6 +109,10 @@ class EvaluatorNode(Node):
         except InputError as err:
             msg = f'course: {err}'
             raise type(err)(msg) from None
+        requested = float(self.values['linear_velocity'])
+        self.speed_mps = resolve_speed(
+            requested if requested > 0.0 else None, course=self.course, option='linear_velocity'
+        )
         self.bag_path = self._bag_path()
         stamped = bool(self.values['cmd_vel_stamped'])
         cmd_type = TwistStamped if stamped else Twist
@@ -224,7 +229,7 @@ class EvaluatorNode(Node):
             score, _ = score_bag(
                 self.bag_path,
                 course=self.course,
-                speed_mps=float(self.values['linear_velocity']),
+                speed_mps=self.speed_mps,
                 odom_topic=self.odom_topic,
                 max_angular_velocity=float(self.values['max_angular_velocity']),
                 far_point_k=float(self.values['far_point_k']),

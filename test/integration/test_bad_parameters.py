@@ -68,7 +68,7 @@ START_CASES: tuple[StartCase, ...] = (
     StartCase('hrbr_evaluator', 'course', 'nosuch', 'unknown course'),
     StartCase('hrbr_evaluator', 'course', '{random}', 'course of random bytes'),
     StartCase('hrbr_evaluator', 'far_point_k', '2.0', 'out of range'),
-    StartCase('hrbr_evaluator', 'linear_velocity', '0.0', 'zero speed'),
+    StartCase('hrbr_evaluator', 'linear_velocity', '-1.0', 'negative speed'),
 )
 
 
@@ -223,7 +223,7 @@ RUNTIME_CASES: dict[str, tuple[tuple[str, object, str], ...]] = {
     ),
     'hrbr_evaluator': (
         ('course', 'nosuch', 'read-only'),
-        ('linear_velocity', 0.0, 'read-only, out of range'),
+        ('linear_velocity', -1.0, 'read-only, out of range'),
         ('plot', 'yes', 'read-only, text for a flag'),
     ),
 }

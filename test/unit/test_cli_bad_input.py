@@ -35,6 +35,8 @@ RANDOM_BYTES = random.Random(6).randbytes(512)  # noqa: S311 - test data, not cr
 SENTINELS = ('existing.fis', 'existing.png', 'existing.csv', 'existing.yaml', 'existing.md')
 FIS = str(config_dir() / 'fuzzy' / 'hrbr_fuzzy.fis')
 HIERARCHY = str(config_dir() / 'fuzzy' / 'hrbr_hierarchy.yaml')
+SPEED = 'must be a speed in (0, 2] m/s'
+"""How every speed out of range is refused (``--speed``, a course's ``speed``)."""
 OK_COURSE = 'name: ok\nspeed: 1.0\nwaypoints: [[0, 0], [2, 0]]\n'
 
 FILES: dict[str, str | bytes] = {
@@ -49,6 +51,7 @@ FILES: dict[str, str | bytes] = {
     'speed_text.yaml': 'name: x\nspeed: fast\nwaypoints: [[0, 0], [1, 0]]\n',
     'speed_nan.yaml': 'name: x\nspeed: .nan\nwaypoints: [[0, 0], [1, 0]]\n',
     'speed_neg.yaml': 'name: x\nspeed: -1\nwaypoints: [[0, 0], [1, 0]]\n',
+    'speed_fast.yaml': 'name: x\nspeed: 5.0\nwaypoints: [[0, 0], [1, 0]]\n',
     'one_point.yaml': 'name: x\nwaypoints: [[0, 0]]\n',
     'dup_points.yaml': 'name: x\nwaypoints: [[0, 0], [0, 0], [1, 0]]\n',
     'wp_null.yaml': 'name: x\nwaypoints: [[0, 0], [null, 1]]\n',
@@ -145,10 +148,16 @@ CASES: tuple[Case, ...] = (
     case('unknown law', 'run --law bogus', '--law', usage=True),
     case('unknown model', 'run --model bogus', '--model', usage=True),
     case('--speed text', 'run --speed abc', '--speed', usage=True),
-    case('--speed NaN', 'run --course ok.yaml --speed nan', 'linear_velocity'),
-    case('--speed inf', 'run --course ok.yaml --speed inf', 'linear_velocity'),
-    case('--speed -1', 'run --course ok.yaml --speed -1', 'linear_velocity'),
-    case('--speed 0', 'run --course ok.yaml --speed 0', 'speed'),
+    case('--speed NaN', 'run --course ok.yaml --speed nan', f'error: --speed: {SPEED}, got nan'),
+    case('--speed inf', 'run --course ok.yaml --speed inf', f'error: --speed: {SPEED}, got inf'),
+    case('--speed -1', 'run --course ok.yaml --speed -1', f'error: --speed: {SPEED}, got -1.0'),
+    case('--speed 0', 'run --course ok.yaml --speed 0', f'error: --speed: {SPEED}, got 0.0'),
+    case('--speed 5', 'run --course ok.yaml --speed 5', f'error: --speed: {SPEED}, got 5.0'),
+    case(
+        'course speed: 5',
+        'run --course speed_fast.yaml',
+        f'error: speed_fast.yaml: speed: {SPEED}',
+    ),
     case('--max-angular-velocity 0', 'run --course ok.yaml --max-angular-velocity 0', 'max_angu'),
     case('--lookahead-distance NaN', 'run --course ok.yaml --lookahead-distance nan', 'lookahead'),
     case('--far-point-k 5', 'run --course ok.yaml --far-point-k 5', 'far_point_k'),
@@ -205,9 +214,14 @@ CASES: tuple[Case, ...] = (
     case('unknown model', 'closed-loop --model bogus', '--model', usage=True),
     case('--rate -1', 'closed-loop --rate -1 --out cl', '--rate'),
     case('--rate NaN', 'closed-loop --rate nan --out cl', '--rate'),
-    case('--speed NaN', 'closed-loop --speed nan --out cl', '--speed'),
-    case('--speed -1', 'closed-loop --speed -1 --out cl', '--speed'),
-    case('--speed 50', 'closed-loop --speed 50 --out cl', '--speed'),
+    case('--speed NaN', 'closed-loop --speed nan --out cl', f'error: --speed: {SPEED}, got nan'),
+    case('--speed -1', 'closed-loop --speed -1 --out cl', f'error: --speed: {SPEED}, got -1.0'),
+    case('--speed 50', 'closed-loop --speed 50 --out cl', f'error: --speed: {SPEED}, got 50.0'),
+    case(
+        'course speed: 5',
+        'closed-loop --course speed_fast.yaml --out cl',
+        f'error: speed_fast.yaml: speed: {SPEED}, got 5.0',
+    ),
     case('--delay -1', 'closed-loop --delay -1 --out cl', '--delay'),
     case('--timeout 0', 'closed-loop --timeout 0 --out cl', '--timeout'),
     case('--domain-id -3', 'closed-loop --domain-id -3 --out cl', '--domain-id'),
@@ -228,8 +242,13 @@ CASES: tuple[Case, ...] = (
     case('truncated bag', 'score truncated.mcap --course ok.yaml', 'truncated.mcap'),
     case('unknown course', 'score cmd_only --course nosuch', 'nosuch: unknown course'),
     case('random-bytes course', 'score cmd_only --course random.yaml', 'random.yaml'),
-    case('--speed NaN', 'score cmd_only --course ok.yaml --speed nan', '--speed'),
-    case('--speed 0', 'score cmd_only --course ok.yaml --speed 0', '--speed'),
+    case('--speed NaN', 'score cmd_only --course ok.yaml --speed nan', f'error: --speed: {SPEED}'),
+    case('--speed 0', 'score cmd_only --course ok.yaml --speed 0', f'error: --speed: {SPEED}'),
+    case(
+        'course speed: 5',
+        'score cmd_only --course speed_fast.yaml',
+        f'error: speed_fast.yaml: speed: {SPEED}, got 5.0',
+    ),
     case(
         '--max-angular-velocity -1', 'score cmd_only --course ok.yaml --max-angular-velo -1', '-'
     ),
@@ -428,7 +447,7 @@ def _console_script() -> Path:
 @pytest.mark.parametrize(
     ('argv', 'names'),
     [
-        (('run', '--course', 'ok.yaml', '--speed', 'nan'), 'linear_velocity'),
+        (('run', '--course', 'ok.yaml', '--speed', 'nan'), 'error: --speed: must be a speed'),
         (('course', 'show', 'random.yaml'), 'random.yaml'),
         (('fis', 'eval', 'random.fis', 'csv_nan.csv'), 'random.fis'),
         (('run', '--law', 'bogus'), '--law'),

@@ -112,7 +112,7 @@ def test_run_cli_prints_a_table(capsys: pytest.CaptureFixture[str]) -> None:
     [
         (['--course', 'no_such_course'], 'no_such_course'),
         (['--rate', '0'], 'control_rate_hz'),
-        (['--speed', '-1'], 'linear_velocity'),
+        (['--speed', '-1'], '--speed'),
         (['--far-point-k', '1.5'], 'far_point_k'),
         (['--delay', '-0.1'], 'delay_s'),
     ],

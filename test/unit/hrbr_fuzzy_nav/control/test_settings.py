@@ -22,7 +22,7 @@ def test_schema_defaults_equal_the_snapshot_defaults() -> None:
 
 def test_paper_operating_point_is_the_default() -> None:
     s = ControllerSettings()
-    assert (s.linear_velocity, s.max_angular_velocity) == (2.0, 4.0)
+    assert (s.linear_velocity, s.max_angular_velocity) == (0.0, 4.0)  # 0: the course's speed
     assert (s.lookahead_distance, s.far_point_k, s.odom_timeout) == (0.5, 0.95, 0.5)
 
 
@@ -62,6 +62,24 @@ def test_build_controller_loads_course_and_law(law: str) -> None:
 def test_build_controller_names_the_course_parameter() -> None:
     with pytest.raises(CourseError, match=r'^course: .*no_such_course'):
         build_controller(ControllerSettings(course='no_such_course'))
+
+
+def test_the_speed_is_the_course_files_unless_linear_velocity_is_set(tmp_path: Path) -> None:
+    slow = tmp_path / 'slow.yaml'
+    slow.write_text('name: slow\nspeed: 1.0\nwaypoints: [[0, 0], [3, 0]]\n', encoding='utf-8')
+    for requested, driven in ((0.0, 1.0), (0.5, 0.5)):
+        course, supervisor = build_controller(
+            ControllerSettings(course=str(slow), linear_velocity=requested)
+        )
+        supervisor.law.reset(course.waypoints)
+        assert supervisor.law.step(course.start, 0.0).linear_vel == driven
+
+
+def test_a_course_faster_than_the_jackal_is_refused_naming_its_file(tmp_path: Path) -> None:
+    fast = tmp_path / 'fast.yaml'
+    fast.write_text('name: fast\nspeed: 5.0\nwaypoints: [[0, 0], [3, 0]]\n', encoding='utf-8')
+    with pytest.raises(CourseError, match=r'fast\.yaml: speed: must be a speed in \(0, 2\] m/s'):
+        build_controller(ControllerSettings(course=str(fast)))
 
 
 def test_build_controller_names_the_fis_parameter(tmp_path: Path) -> None:

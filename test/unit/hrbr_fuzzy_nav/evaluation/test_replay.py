@@ -569,7 +569,7 @@ def test_in_simulation_commands_take_the_stamp_of_the_pose_they_answer() -> None
     # sample 4 before sample 4 itself: the recorder's subscriptions swap their order. Then the
     # stop at completion (sample 5) and two repeats of it.
     odom_log_s = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
-    odom_header_s = 0.02 * np.arange(7)
+    odom_header_s = np.linspace(0.0, 0.12, 7)
     cmd_log_s = np.array([0.1, 2.1, 2.2, 3.1, 3.9, 5.1, 5.15, 5.2, 6.1])
     omega = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.0, 0.0, 0.0, 0.0])
     commands = CommandLog(t_s=cmd_log_s, linear_vel=np.sign(omega), angular_vel=omega)

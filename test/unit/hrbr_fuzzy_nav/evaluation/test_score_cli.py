@@ -95,10 +95,10 @@ def test_speed_option_sets_the_cct_speed(
     run: RecordedRun, courses: dict[str, Path], capsys: pytest.CaptureFixture[str]
 ) -> None:
     argv = ['score', str(run.path), '--course', str(courses['offset']), '--json']
-    assert main([*argv, '--speed', '4']) == 0
+    assert main([*argv, '--speed', '1.5']) == 0
     result = json.loads(capsys.readouterr().out)
-    assert result['speed_mps'] == 4.0
-    assert result['cct_s'] == pytest.approx(result['path_length_m'] / 4.0)
+    assert result['speed_mps'] == 1.5
+    assert result['cct_s'] == pytest.approx(result['path_length_m'] / 1.5)
 
 
 def test_topics_can_be_named(
@@ -189,7 +189,7 @@ def test_bad_bags_exit_2_with_one_line(
         (['--course', 'no_such_course'], 'error: no_such_course: unknown course; shipped'),
         (['--course', 'on_line', '--odom-topic', '/nope'], r'no topic /nope in the bag'),
         (['--course', 'on_line', '--cmd-topic', '/odom'], 'topic /odom is nav_msgs/msg/Odometry'),
-        (['--course', 'on_line', '--speed', '0'], 'error: --speed: must be a finite number > 0'),
+        (['--course', 'on_line', '--speed', '0'], 'error: --speed: must be a speed in'),
         (['--course', 'on_line', '--speed', 'nan'], '--speed: must be .*, got nan'),
         (['--course', 'on_line', '--max-angular-velocity', '-1'], '--max-angular-velocity: m'),
     ],
