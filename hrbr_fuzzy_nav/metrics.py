@@ -50,6 +50,7 @@ __all__ = [
     'Score',
     'Trajectory',
     'distance_to_polyline',
+    'polyline_difference_m',
     'score',
 ]
 
@@ -216,6 +217,23 @@ def distance_to_polyline(x_m: FloatArray, y_m: FloatArray, waypoints: FloatArray
         best = np.minimum(best, np.hypot(ex - t * step[0], ey - t * step[1]))
     result: FloatArray = best
     return result
+
+
+def polyline_difference_m(first: FloatArray, second: FloatArray) -> float:
+    """Return how far apart two polylines are [m].
+
+    The largest distance of a vertex of either one to the other one (a symmetric Hausdorff
+    distance on the vertices).
+    The largest distance of a vertex of either one to the other one (a symmetric Hausdorff
+    distance on the vertices).
+
+    Args:
+        first: shape (N, 2), N ≥ 2 [m].
+        second: shape (M, 2), M ≥ 2 [m].
+    """
+    one = distance_to_polyline(first[:, 0], first[:, 1], second)
+    other = distance_to_polyline(second[:, 0], second[:, 1], first)
+    return float(max(np.max(one), np.max(other)))
 
 
 def score(

@@ -24,7 +24,16 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.metrics import Score
 
-__all__ = ['format_bag_score', 'register', 'score_command']
+__all__ = [
+    'COURSE_TOLERANCE_M',
+    'course_mismatch',
+    'format_bag_score',
+    'register',
+    'score_command',
+]
+
+COURSE_TOLERANCE_M = 1e-6
+"""A recorded course farther than this from ``--course`` is another course [m]."""
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -64,6 +73,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         '--far-point-k', type=float, default=0.95, help='far point factor k (default 0.95)'
     )
+    parser.add_argument(
+        '--strict',
+        action='store_true',
+        help="refuse (exit 2) when the bag's recorded course (the controller's ~/course) "
+        'differs from --course, instead of warning',
+    )
     parser.add_argument('--json', action='store_true', help='print one JSON object')
     parser.add_argument('--plot', type=Path, default=None, help='write a PNG of the run')
     parser.set_defaults(handler=score_command)
@@ -100,6 +115,26 @@ def format_bag_score(score: Score, bag: BagData, course: Course, speed_mps: floa
     return '\n'.join(lines)
 
 
+def course_mismatch(bag: BagData, course: Course) -> str:
+    """Say how the course recorded in ``bag`` differs from ``course`` ('' when it does not).
+
+    The controller publishes the waypoints it tracks on ``~/course`` (nav_msgs/Path,
+    latched) and the evaluator records it; a bag without it cannot be checked.
+    """
+    from hrbr_fuzzy_nav.metrics import polyline_difference_m  # noqa: PLC0415
+
+    recorded = bag.course_waypoints
+    if recorded is None or len(recorded) < 2:
+        return ''
+    difference_m = polyline_difference_m(recorded, course.waypoints)
+    if difference_m <= COURSE_TOLERANCE_M and len(recorded) == course.n_waypoints:
+        return ''
+    return (
+        f'differs from the course recorded in the bag on {bag.course_topic} '
+        f'({len(recorded)} waypoints vs {course.n_waypoints}, up to {difference_m:.3f} m apart)'
+    )
+
+
 def score_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav score``."""
     from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415 - lazy import
@@ -126,7 +161,14 @@ def score_command(args: argparse.Namespace) -> int:
         max_angular_velocity=args.max_angular_velocity,
         far_point_k=args.far_point_k,
     )
-    for warning in bag.warnings:
+    mismatch = course_mismatch(bag, course)
+    if mismatch and args.strict:
+        msg = f'{args.course}: --course: {mismatch} (--strict)'
+        raise InputError(msg)
+    for warning in (
+        *bag.warnings,
+        *([f'{args.course}: --course: {mismatch}'] if mismatch else []),
+    ):
         print(f'warning: {warning}', file=sys.stderr)
     if args.plot is not None:
         from hrbr_fuzzy_nav.evaluation.replay import plot_run  # noqa: PLC0415

@@ -69,10 +69,12 @@ TWIST_TYPE = 'geometry_msgs/msg/Twist'
 TWIST_STAMPED_TYPE = 'geometry_msgs/msg/TwistStamped'
 COMMAND_TYPES = (TWIST_TYPE, TWIST_STAMPED_TYPE)
 """Message types accepted as the command topic."""
+PATH_TYPE = 'nav_msgs/msg/Path'
+"""The controller's ``~/course`` (latched): the waypoints it tracked."""
 CLOCK_TOPIC = '/clock'
 """A bag holding this topic was recorded in simulation: its clock is the simulated one."""
 
-_DECODED_TYPES = frozenset({ODOMETRY_TYPE, *COMMAND_TYPES})
+_DECODED_TYPES = frozenset({ODOMETRY_TYPE, PATH_TYPE, *COMMAND_TYPES})
 _MCAP_MAGIC = b'\x89MCAP0\r\n'
 _FOOTER_OPCODE = b'\x02'
 _FOOTER_RECORD_SIZE = 1 + 8 + 8 + 8 + 4  # opcode, length, summary start/offset, crc
@@ -130,6 +132,14 @@ class _TwistStamped(Protocol):
     twist: _Twist
 
 
+class _PoseStamped(Protocol):
+    pose: _Pose
+
+
+class _PathMsg(Protocol):
+    poses: list[_PoseStamped]
+
+
 @dataclass(frozen=True, slots=True)
 class BagData:
     """What :func:`read_bag` found in a bag.
@@ -147,6 +157,8 @@ class BagData:
         bytes_read: bytes of storage read up to the last complete record.
         bytes_total: size of the storage file(s).
         warnings: one line per problem found (incomplete recording, dropped messages, ...).
+        course_topic: the nav_msgs/Path topic of the controller's course, or None.
+        course_waypoints: its last message's points, shape (N, 2) [m], or None.
     """
 
     path: Path
@@ -161,6 +173,8 @@ class BagData:
     bytes_read: int
     bytes_total: int
     warnings: tuple[str, ...] = ()
+    course_topic: str | None = None
+    course_waypoints: FloatArray | None = None
 
     def summary(self) -> dict[str, object]:
         """Return the JSON-ready description of the bag (no arrays)."""
@@ -177,6 +191,7 @@ class BagData:
             'bytes_read': self.bytes_read,
             'bytes_total': self.bytes_total,
             'warnings': list(self.warnings),
+            'course_topic': self.course_topic,
         }
 
 
@@ -242,8 +257,11 @@ def read_bag(
             commands = _to_odometry_clock(
                 commands, odom_log_s, trajectory.t_s, simulated=CLOCK_TOPIC in raw.topics
             )
+    course_topic, course_waypoints = _decode_course(bag_path, raw.topics, raw.messages)
     return BagData(
         path=bag_path,
+        course_topic=course_topic,
+        course_waypoints=course_waypoints,
         trajectory=trajectory,
         commands=commands,
         odom_topic=odom,
@@ -671,6 +689,24 @@ def _choose_cmd_topic(
         msg = f'{path}: topic {topic} is {topics[topic]}, not {" or ".join(COMMAND_TYPES)}'
         raise BagInputError(msg)
     return topic, []
+
+
+def _decode_course(
+    path: Path, topics: Mapping[str, str], messages: Sequence[tuple[str, int, bytes]]
+) -> tuple[str | None, FloatArray | None]:
+    """The last nav_msgs/Path of the only Path topic (the controller's ``~/course``)."""
+    paths = sorted(t for t, msgtype in topics.items() if msgtype == PATH_TYPE)
+    if len(paths) != 1:
+        return None, None
+    topic = paths[0]
+    last = [data for msg_topic, _, data in messages if msg_topic == topic]
+    if not last:
+        return topic, None
+    decoded = cast('_PathMsg', _deserialize(path, topic, len(last) - 1, last[-1], PATH_TYPE))
+    points = np.asarray(
+        [(p.pose.position.x, p.pose.position.y) for p in decoded.poses], dtype=np.float64
+    ).reshape(-1, 2)
+    return topic, points
 
 
 def _deserialize(path: Path, topic: str, index: int, data: bytes, msgtype: str) -> object:

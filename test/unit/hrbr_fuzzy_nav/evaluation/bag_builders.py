@@ -13,7 +13,7 @@ from rosbags.typesys import Stores, get_typestore
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
 
 if TYPE_CHECKING:
-    from collections.abc import Mapping
+    from collections.abc import Mapping, Sequence
     from pathlib import Path
 
     from rosbags.typesys.store import Typestore
@@ -24,6 +24,8 @@ TYPESTORE: Typestore = get_typestore(Stores.ROS2_JAZZY)
 ODOMETRY = 'nav_msgs/msg/Odometry'
 TWIST = 'geometry_msgs/msg/Twist'
 TWIST_STAMPED = 'geometry_msgs/msg/TwistStamped'
+PATH = 'nav_msgs/msg/Path'
+COURSE_TOPIC = '/hrbr_controller/course'
 
 
 def _t(name: str) -> type:
@@ -55,6 +57,22 @@ def odometry_cdr(
         ),
     )
     return bytes(TYPESTORE.serialize_cdr(msg, ODOMETRY))
+
+
+def path_cdr(waypoints: Sequence[tuple[float, float]]) -> bytes:
+    """Serialize a nav_msgs/Path through ``waypoints`` (as the controller's ``~/course``)."""
+    header = _t('std_msgs/msg/Header')(stamp=stamp(0), frame_id='odom')
+    poses = [
+        _t('geometry_msgs/msg/PoseStamped')(
+            header=header,
+            pose=_t('geometry_msgs/msg/Pose')(
+                position=_t('geometry_msgs/msg/Point')(x=float(x), y=float(y), z=0.0),
+                orientation=_t('geometry_msgs/msg/Quaternion')(x=0.0, y=0.0, z=0.0, w=1.0),
+            ),
+        )
+        for x, y in waypoints
+    ]
+    return bytes(TYPESTORE.serialize_cdr(_t(PATH)(header=header, poses=poses), PATH))
 
 
 def twist_msg(linear_vel: float, angular_vel: float) -> object:
@@ -108,10 +126,12 @@ def record_run(
     header_stamps: bool = True,
     extra_topics: Mapping[str, str] | None = None,
     t0_ns: int = 1_700_000_000_123_456_789,
+    course_waypoints: Sequence[tuple[float, float]] | None = None,
 ) -> RecordedRun:
     """Record a drive along y = 0.1 x with a yaw that wraps past ±π; 50 Hz odometry.
 
-    With ``header_stamps`` False the odometry header stamps are zero (log time only).
+    With ``header_stamps`` False the odometry header stamps are zero (log time only). With
+    ``course_waypoints`` the controller's course is recorded first on :data:`COURSE_TOPIC`.
     """
     dt_ns = 20_000_000
     stamp_ns = t0_ns + dt_ns * np.arange(n_odom, dtype=np.int64)
@@ -128,7 +148,11 @@ def record_run(
     if cmd_topic is not None:
         topics[cmd_topic] = cmd_type
     topics.update(extra_topics or {})
+    if course_waypoints is not None:
+        topics[COURSE_TOPIC] = PATH
     with BagRecorder(path, topics=topics) as recorder:
+        if course_waypoints is not None:
+            recorder.write(COURSE_TOPIC, t0_ns - 1_000_000, path_cdr(course_waypoints))
         k_cmd = 0
         for k in range(n_odom):
             while (

@@ -241,3 +241,38 @@ def test_an_undecodable_message_is_a_runtime_failure(
     assert main(['score', str(tmp_path / 'bag'), '--course', str(courses['on_line'])]) == 1
     line = _one_error_line(capsys)
     assert f'{tmp_path / "bag"}: /odom: message 0 cannot be decoded as {ODOMETRY}' in line
+
+
+@pytest.fixture(scope='module')
+def run_with_course(tmp_path_factory: pytest.TempPathFactory) -> RecordedRun:
+    return record_run(
+        tmp_path_factory.mktemp('cli') / 'run', course_waypoints=[(0.0, 0.0), (8.0, 0.8)]
+    )
+
+
+def test_the_course_recorded_in_the_bag_is_checked_against_course(
+    run_with_course: RecordedRun, courses: dict[str, Path], capsys: pytest.CaptureFixture[str]
+) -> None:
+    bag = str(run_with_course.path)
+    assert main(['score', bag, '--course', str(courses['on_line'])]) == 0
+    assert capsys.readouterr().err == ''  # the controller tracked this very course
+    offset = str(courses['offset'])
+    assert main(['score', bag, '--course', offset, '--json']) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)['course_topic'] == '/hrbr_controller/course'
+    # Warned, naming the option, the topic and how far apart the two courses are (0.5 m).
+    assert captured.err == (
+        f'warning: {offset}: --course: differs from the course recorded in the bag on '
+        '/hrbr_controller/course (2 waypoints vs 2, up to 0.500 m apart)\n'
+    )
+    assert main(['score', bag, '--course', offset, '--strict']) == 2
+    line = _one_error_line(capsys)
+    assert line.startswith(f'error: {offset}: --course: differs from the course recorded')
+    assert 'up to 0.500 m apart' in line
+
+
+def test_a_bag_without_a_recorded_course_is_scored_without_a_check(
+    run: RecordedRun, courses: dict[str, Path], capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(['score', str(run.path), '--course', str(courses['offset']), '--strict']) == 0
+    assert capsys.readouterr().err == ''
