@@ -170,9 +170,10 @@ def plot_results(course_name: str, results: Sequence[RunResult], out_path: Path)
 
     course = load_course(course_name)
     models = sorted({r.model for r in results})
+    laws = list(dict.fromkeys(r.law for r in results))
     plot_runs(
         course,
         [result_plot_run(r) for r in results],
         out_path,
-        title=f'{course.name} — {", ".join(models)} model',
+        title=f'{course.name}: {", ".join(laws)} ({", ".join(models)} model, in-process)',
     )

@@ -27,16 +27,25 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.types import FloatArray
 
 __all__ = [
+    'OMEGA_LABEL',
     'PlotRun',
+    'cross_track_errors',
     'plot_angular_velocities',
     'plot_comparison',
     'plot_course',
     'plot_runs',
     'plot_sweep',
+    'runs_figure',
 ]
 
 DEFAULT_DPI = 120
 """Resolution of the figures [dots per inch] unless a function is given ``dpi``."""
+
+OMEGA_LABEL = 'commanded ω [rad/s]'
+"""The ω axis shows what the law commanded (the ``cmd_vel`` sent), not the measured yaw rate."""
+
+ERROR_LABEL = 'dist_err_line [m]'
+DISTANCE_LABEL = 'distance driven [m]'
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,8 +150,31 @@ def plot_course(course: Course, out_path: Path) -> Path:
     return _save(figure, out_path)
 
 
+def cross_track_errors(course: Course, run: PlotRun) -> tuple[FloatArray, FloatArray]:
+    """Return a run's driven distance [m] and dist_err_line [m] at each of its poses.
+
+    dist_err_line is rebuilt from the positions with the controller's segment tracker, as
+    :func:`hrbr_fuzzy_nav.metrics.score` does (PAPER.md §2), up to the pose at which the course
+    is complete (the poses recorded after it are not part of the run).
+    """
+    from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker  # noqa: PLC0415
+    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
+
+    tracker = SegmentTracker(course.waypoints)
+    errors: list[float] = []
+    for x, y in zip(run.x_m.tolist(), run.y_m.tolist(), strict=True):
+        state = tracker.update(Pose2D(x, y, 0.0))
+        errors.append(state.errors.dist_err_line)
+        if state.complete:
+            break
+    n = len(errors)
+    steps = np.hypot(np.diff(run.x_m[:n]), np.diff(run.y_m[:n]))
+    distance_m = np.concatenate([np.zeros(min(n, 1)), np.cumsum(steps)])
+    return distance_m, np.asarray(errors, dtype=np.float64)
+
+
 def plot_runs(course: Course, runs: Sequence[PlotRun], out_path: Path, *, title: str = '') -> Path:
-    """Draw runs over their course and their ω(t) commands below, to a PNG file.
+    """Draw :func:`runs_figure` to a PNG file.
 
     Args:
         course: the course the runs drove.
@@ -153,27 +185,52 @@ def plot_runs(course: Course, runs: Sequence[PlotRun], out_path: Path, *, title:
     Returns:
         The path written.
     """
+    return _save(runs_figure(course, runs, title=title), out_path)
+
+
+def runs_figure(course: Course, runs: Sequence[PlotRun], *, title: str = '') -> Figure:
+    """Draw runs over their course, their cross-track error and their ω commands.
+
+    Three panels: the trajectories over the course; dist_err_line against the distance driven
+    (as the paper's Figs. 8–13 show it); the commanded ω against time. ``hrbr-nav run``,
+    ``closed-loop``, ``score`` and the evaluator's ``score.png`` all draw this figure.
+
+    Args:
+        course: the course the runs drove.
+        runs: the runs, each with a label.
+        title: figure title (default: the course name).
+
+    Returns:
+        The figure (not yet attached to a canvas).
+    """
     from matplotlib.figure import Figure as FigureClass  # noqa: PLC0415 - heavy, only here
 
-    figure = FigureClass(figsize=(8.0, 9.0), layout='constrained')
-    path_axes, omega_axes = figure.subplots(2, 1, height_ratios=[3.0, 1.2])
+    figure = FigureClass(figsize=(8.0, 11.0), layout='constrained')
+    path_axes, error_axes, omega_axes = figure.subplots(3, 1, height_ratios=[3.0, 1.2, 1.2])
     _draw_course(path_axes, course)
     for run in runs:
         (line,) = path_axes.plot(run.x_m, run.y_m, linewidth=1.4, label=run.label)
+        distance_m, dist_err_line = cross_track_errors(course, run)
+        error_axes.plot(distance_m, dist_err_line, linewidth=1.0, color=line.get_color())
         omega_axes.plot(run.t_s, run.angular_vel, linewidth=1.0, color=line.get_color())
     path_axes.legend(loc='best', fontsize='small')
+    error_axes.axhline(0.0, color='k', linewidth=0.6)
+    error_axes.set_xlabel(DISTANCE_LABEL)
+    error_axes.set_ylabel(ERROR_LABEL)
+    error_axes.set_title('cross-track error (positive: right of the course)', fontsize='small')
+    error_axes.grid(visible=True, alpha=0.3)
     omega_axes.set_xlabel('t [s]')
-    omega_axes.set_ylabel('ω [rad/s]')
+    omega_axes.set_ylabel(OMEGA_LABEL)
     omega_axes.grid(visible=True, alpha=0.3)
     figure.suptitle(title or course.name)
-    return _save(figure, out_path)
+    return figure
 
 
 def _draw_omega(axes: Axes, runs: Sequence[PlotRun], colors: Sequence[str | None]) -> None:
     for run, color in zip(runs, colors, strict=True):
         axes.plot(run.t_s, run.angular_vel, linewidth=1.0, color=color, label=run.label)
     axes.set_xlabel('t [s]')
-    axes.set_ylabel('ω command [rad/s]')
+    axes.set_ylabel(OMEGA_LABEL)
     axes.grid(visible=True, alpha=0.3)
 
 

@@ -208,4 +208,6 @@ def _plot(course: str, results: Sequence[ClosedLoopResult], out_path: Path, *, m
         for r in results
     ]
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    plot_runs(loaded, runs, out_path, title=f'{loaded.name}: {model} model, 3 processes over DDS')
+    laws = ', '.join(str(r.score.get('law')) for r in results)
+    title = f'{loaded.name}: {laws} ({model} model, 3 processes over DDS)'
+    plot_runs(loaded, runs, out_path, title=title)

@@ -174,11 +174,12 @@ def score_command(args: argparse.Namespace) -> int:
         from hrbr_fuzzy_nav.evaluation.replay import plot_run  # noqa: PLC0415
         from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
+        law = bag.law or 'law not recorded'
         plot_runs(
             course,
-            [plot_run(bag, label=bag.path.name)],
+            [plot_run(bag, label=f'{bag.law or bag.path.name} (RMSE {score.rmse_m:.3f} m)')],
             args.plot,
-            title=f'{course.name}: {bag.path.name}',
+            title=f'{course.name}: {law} (bag {bag.path})',
         )
     if args.json:
         result: dict[str, object] = {

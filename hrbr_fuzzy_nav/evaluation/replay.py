@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 import io
+import json
 import math
 from pathlib import Path
 import struct
@@ -74,7 +75,9 @@ PATH_TYPE = 'nav_msgs/msg/Path'
 CLOCK_TOPIC = '/clock'
 """A bag holding this topic was recorded in simulation: its clock is the simulated one."""
 
-_DECODED_TYPES = frozenset({ODOMETRY_TYPE, PATH_TYPE, *COMMAND_TYPES})
+STRING_TYPE = 'std_msgs/msg/String'
+"""The controller's ``~/status`` (JSON text): its ``law`` names the law that drove."""
+_DECODED_TYPES = frozenset({ODOMETRY_TYPE, PATH_TYPE, STRING_TYPE, *COMMAND_TYPES})
 _MCAP_MAGIC = b'\x89MCAP0\r\n'
 _FOOTER_OPCODE = b'\x02'
 _FOOTER_RECORD_SIZE = 1 + 8 + 8 + 8 + 4  # opcode, length, summary start/offset, crc
@@ -140,6 +143,10 @@ class _PathMsg(Protocol):
     poses: list[_PoseStamped]
 
 
+class _StringMsg(Protocol):
+    data: str
+
+
 @dataclass(frozen=True, slots=True)
 class BagData:
     """What :func:`read_bag` found in a bag.
@@ -159,6 +166,7 @@ class BagData:
         warnings: one line per problem found (incomplete recording, dropped messages, ...).
         course_topic: the nav_msgs/Path topic of the controller's course, or None.
         course_waypoints: its last message's points, shape (N, 2) [m], or None.
+        law: the law named by the controller's status (a topic ending in ``/status``), or None.
     """
 
     path: Path
@@ -175,6 +183,7 @@ class BagData:
     warnings: tuple[str, ...] = ()
     course_topic: str | None = None
     course_waypoints: FloatArray | None = None
+    law: str | None = None
 
     def summary(self) -> dict[str, object]:
         """Return the JSON-ready description of the bag (no arrays)."""
@@ -262,6 +271,7 @@ def read_bag(
         path=bag_path,
         course_topic=course_topic,
         course_waypoints=course_waypoints,
+        law=_decode_law(bag_path, raw.topics, raw.messages),
         trajectory=trajectory,
         commands=commands,
         odom_topic=odom,
@@ -707,6 +717,26 @@ def _decode_course(
         [(p.pose.position.x, p.pose.position.y) for p in decoded.poses], dtype=np.float64
     ).reshape(-1, 2)
     return topic, points
+
+
+def _decode_law(
+    path: Path, topics: Mapping[str, str], messages: Sequence[tuple[str, int, bytes]]
+) -> str | None:
+    """The ``law`` of the last controller status (std_msgs/String JSON on ``.../status``)."""
+    wanted = {
+        t for t, msgtype in topics.items() if msgtype == STRING_TYPE and t.endswith('/status')
+    }
+    for index, (topic, _, data) in enumerate(reversed(messages)):
+        if topic not in wanted:
+            continue
+        text = cast('_StringMsg', _deserialize(path, topic, index, data, STRING_TYPE)).data
+        try:
+            law = json.loads(text).get('law')
+        except (ValueError, AttributeError):
+            continue
+        if isinstance(law, str) and law:
+            return law
+    return None
 
 
 def _deserialize(path: Path, topic: str, index: int, data: bytes, msgtype: str) -> object:
