@@ -55,7 +55,7 @@ def make_vehicle(
 
     Args:
         name: ``dynamic`` or ``kinematic``.
-        delay_s: command delay [s]; the config's (0.075 s) if None.
+        delay_s: command delay [s]; the config file's ``delay_s`` if None.
         dt_s: internal integration step [s]; the config's if None.
         config_path: the config file; the shipped one if None.
 

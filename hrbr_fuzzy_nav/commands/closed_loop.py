@@ -11,6 +11,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.commands.run import DEFAULT_COURSE, default_delays_text
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
@@ -33,7 +34,11 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         description='Start jackal_sim, hrbr_controller and hrbr_evaluator as three processes '
         'over DDS, wait for the course to finish, and print the evaluator score.',
     )
-    parser.add_argument('--course', default='course2_c', help='shipped course name or path')
+    parser.add_argument(
+        '--course',
+        default=DEFAULT_COURSE,
+        help=f'shipped course name or course YAML path (default {DEFAULT_COURSE})',
+    )
     parser.add_argument(
         '--law',
         choices=LAW_NAMES,
@@ -41,7 +46,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=['hrbr_fuzzy'],
         help='one or more laws, run one after the other (default hrbr_fuzzy)',
     )
-    parser.add_argument('--model', choices=('dynamic', 'kinematic'), default='dynamic')
+    parser.add_argument(
+        '--model',
+        choices=('dynamic', 'kinematic'),
+        default='dynamic',
+        help='simulator vehicle model (default dynamic = the Pinocchio Jackal; kinematic is '
+        'the fast calibrated stand-in)',
+    )
     pacing = parser.add_mutually_exclusive_group()
     pacing.add_argument(
         '--lockstep',
@@ -66,7 +77,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--delay',
         type=float,
         default=None,
-        help='command delay [s] (default: the vehicle config, 0.075)',
+        help=f"command delay [s] (default: the model's config file: {default_delays_text()})",
     )
     parser.add_argument(
         '--out',

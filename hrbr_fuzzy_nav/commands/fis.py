@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import math
 from pathlib import Path
+import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_file
@@ -41,8 +42,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='evaluate a .fis file on the rows of a CSV file',
         description=(
             'Evaluate a .fis file like MATLAB evalfis: each CSV row holds the inputs in the '
-            "system's input order (an optional header row is skipped); prints the unsaturated "
-            'outputs of each row (%%.10g, comma-separated if there are several).'
+            "system's input order ([Input1], [Input2], ... of the .fis; for the shipped "
+            'controller: dist_err_line [m], theta_far, theta_near, theta_lookahead [rad], '
+            'dist_err_target [m]); an optional header row is skipped. Prints the unsaturated '
+            'outputs of each row (printf %.10g, comma-separated if there are several). An input '
+            "outside its variable's range is warned about once per variable on stderr (as "
+            'evalfis warns): no membership function covers it there.'
         ),
     )
     evaluate.add_argument('fis', type=Path, metavar='FIS')
@@ -144,7 +149,10 @@ def eval_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav fis eval FIS CSV [--reference]``."""
     import numpy as np  # noqa: PLC0415 - lazy import
 
-    from hrbr_fuzzy_nav.control.fuzzy.fis import read_fis  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.control.fuzzy.fis import (  # noqa: PLC0415 - lazy import
+        inputs_out_of_range,
+        read_fis,
+    )
     from hrbr_fuzzy_nav.control.fuzzy.inference import (  # noqa: PLC0415 - lazy import
         CompiledFis,
         evaluate_reference,
@@ -152,6 +160,8 @@ def eval_command(args: argparse.Namespace) -> int:
 
     system = read_fis(args.fis)
     rows = read_input_rows(args.csv, len(system.inputs))
+    for line in inputs_out_of_range(system, rows):
+        print(f'warning: {args.csv}: {line}', file=sys.stderr)
     if args.reference:
         results = np.array([evaluate_reference(system, row) for row in rows])
     else:

@@ -19,9 +19,34 @@ __all__ = ['add_law_arguments', 'add_model_arguments', 'format_score_table', 're
 MODEL_NAMES = ('kinematic', 'dynamic')
 
 
+DEFAULT_COURSE = 'course2_c'
+"""The course of ``run`` and ``closed-loop`` without ``--course`` (said in their ``--help``)."""
+
+
+def default_delays_text() -> str:
+    """Say each model's default command delay, read from its shipped config file."""
+    import yaml  # noqa: PLC0415 - only for --help
+
+    from sim_jackal.vehicles import MODEL_NAMES, default_config_path  # noqa: PLC0415
+
+    parts = []
+    for model in MODEL_NAMES:
+        try:
+            data = yaml.safe_load(default_config_path(model).read_text(encoding='utf-8'))
+            value = (data.get('kinematic', data) if isinstance(data, dict) else {}).get('delay_s')
+        except (OSError, yaml.YAMLError):
+            value = None
+        parts.append(f'{model} {value:g} s' if isinstance(value, (int, float)) else model)
+    return ', '.join(parts)
+
+
 def add_law_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the law options shared by ``run`` and the commands built on it."""
-    parser.add_argument('--course', default='course2_c', help='shipped course name or YAML path')
+    parser.add_argument(
+        '--course',
+        default=DEFAULT_COURSE,
+        help=f'shipped course name or course YAML path (default {DEFAULT_COURSE})',
+    )
     parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='control law')
     parser.add_argument(
         '--speed',
@@ -75,7 +100,7 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
         '--delay',
         type=float,
         default=None,
-        help='command delay [s] (default: the model config, 0.075)',
+        help=f"command delay [s] (default: the model's config file: {default_delays_text()})",
     )
     parser.add_argument(
         '--vehicle-config',

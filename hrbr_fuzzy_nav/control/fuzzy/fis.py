@@ -77,6 +77,7 @@ __all__ = [
     'ImpMethod',
     'OrMethod',
     'format_fis',
+    'inputs_out_of_range',
     'parse_fis',
     'read_fis',
     'write_fis',
@@ -215,6 +216,35 @@ class FuzzySystem:
             if problem is not None:
                 msg = f'system {self.name!r}: rule {number}: {problem}'
                 raise FisError(msg)
+
+
+def inputs_out_of_range(system: FuzzySystem, rows: Sequence[Sequence[float]]) -> list[str]:
+    """Report the inputs outside their variable's range, one line per variable (as evalfis).
+
+    Outside its range no membership function of a variable is meant to cover a value, so
+    the rules it appears in may not fire and the output falls back to the default; MATLAB's
+    ``evalfis`` warns. This check is for tools (``hrbr-nav fis eval``), not for the compiled
+    controller's hot path, which never calls it.
+
+    Args:
+        system: the fuzzy system.
+        rows: input vectors, each in the system's input order.
+
+    Returns:
+        For each variable with a value out of range: its name and range, how many rows, and
+        the first such row (1-based) and value.
+    """
+    lines = []
+    for column, variable in enumerate(system.inputs):
+        lo, hi = variable.range
+        outside = [(k, row[column]) for k, row in enumerate(rows) if not lo <= row[column] <= hi]
+        if outside:
+            first, value = outside[0]
+            lines.append(
+                f'input {column + 1} ({variable.name}): {len(outside)} value(s) outside its range '
+                f'[{lo:g}, {hi:g}], first in row {first + 1}: {value:g}'
+            )
+    return lines
 
 
 def _unsupported(value: object, allowed: Sequence[str]) -> str:
