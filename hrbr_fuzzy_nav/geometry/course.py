@@ -11,8 +11,15 @@ A course file is a YAML mapping (PAPER.md §6 lists the paper's courses)::
     start: {x: 0.0, y: 2.0, yaw_deg: 0.0}       # optional start pose [m], [deg]
 
 Exactly one of ``waypoints`` and ``corners`` is given; corners go through
-:func:`hrbr_fuzzy_nav.geometry.builders.corner_path`. Without ``start`` the robot starts at
-the first waypoint facing along the first segment. Every problem raises
+:func:`hrbr_fuzzy_nav.geometry.builders.corner_path` (``courses/corners_example.yaml`` is a
+shipped example). A corner ``[x, y, radius]`` is where two straights would meet; its radius is
+that of the circular arc which rounds it, tangent to both straights, so the course does *not*
+pass through an interior corner point: it leaves the incoming straight r·tan(|Δ|/2) before the
+corner (Δ the turn angle) and joins the outgoing one as far after it. The first and last
+corners are the course's end points (radius 0). ``chord_step`` is the longest chord of an arc:
+each arc is cut into the fewest equal chords no longer than it, and those chord ends are the
+waypoints; a straight stays one segment. Without ``start`` the robot starts at the first
+waypoint facing along the first segment. Every problem raises
 :class:`~hrbr_fuzzy_nav.errors.CourseError` with the file and the field path, e.g.
 ``courses/x.yaml: waypoints[3][1]: must be a finite number, got 'abc'``.
 """

@@ -322,3 +322,22 @@ def test_step_tuning_course() -> None:
     np.testing.assert_array_equal(course.waypoints, [[0, 0], [1, 0], [1, 0.5], [3, 0.5]])
     assert course.waypoints[-1, 0] - course.waypoints[0, 0] == 3.0
     assert course.start == Pose2D(0.0, 0.0, 0.0)
+
+
+def test_the_shipped_corners_example_is_built_from_its_corners() -> None:
+    import yaml
+
+    from hrbr_fuzzy_nav.geometry.builders import corner_path
+
+    course = load_course('corners_example')
+    data = yaml.safe_load(course.source.read_text(encoding='utf-8')) if course.source else {}
+    assert 'waypoints' not in data
+    expected = corner_path(data['corners'], chord_step_m=data['chord_step'])
+    np.testing.assert_array_equal(course.waypoints, expected)
+    # The arcs are tangent to the straights: a 90° left turn of radius 1.0 m at (8, 0) starts
+    # 1.0 m before the corner, and no waypoint lies on an interior corner.
+    assert [7.0, 0.0] in course.waypoints.tolist()
+    for x, y, _ in data['corners'][1:-1]:
+        assert np.min(np.hypot(*(course.waypoints - [x, y]).T)) > 0.25
+    chords = np.hypot(*np.diff(course.waypoints, axis=0).T)
+    assert np.all((chords <= data['chord_step'] + 1e-12) | (chords >= 1.0))  # arcs | straights
