@@ -4,17 +4,25 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_file
-from hrbr_fuzzy_nav.params import LAW_NAMES
+from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.params import LAW_NAMES, LAW_PARAM_SCHEMA
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.runner import RunResult
 
-__all__ = ['add_law_arguments', 'add_model_arguments', 'format_score_table', 'register']
+__all__ = [
+    'add_law_arguments',
+    'add_model_arguments',
+    'check_run_options',
+    'format_score_table',
+    'register',
+]
 
 MODEL_NAMES = ('kinematic', 'dynamic')
 
@@ -113,6 +121,44 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+_LAW_OPTIONS = {
+    '--max-angular-velocity': 'max_angular_velocity',
+    '--lookahead-distance': 'lookahead_distance',
+    '--far-point-k': 'far_point_k',
+}
+"""Options of :func:`add_law_arguments` checked against :data:`LAW_PARAM_SCHEMA`."""
+
+
+def check_run_options(args: argparse.Namespace) -> None:
+    """Check the numeric options of ``run`` before anything runs, naming each option.
+
+    ``--speed`` is checked with the course by :func:`~hrbr_fuzzy_nav.params.resolve_speed`.
+
+    Raises:
+        InputError: ``error: --rate: must be a finite number > 0, got 0.0`` and the like.
+    """
+    specs = {spec.name: spec for spec in LAW_PARAM_SCHEMA}
+    for option, name in _LAW_OPTIONS.items():
+        spec, value = specs[name], getattr(args, name)
+        if not (math.isfinite(value) and spec.min_value <= value <= spec.max_value):
+            unit = '' if spec.unit == '1' else f' {spec.unit}'
+            msg = (
+                f'{option}: must be a finite number in [{spec.min_value:g}, '
+                f'{spec.max_value:g}]{unit}, got {value!r}'
+            )
+            raise InputError(msg)
+    for option, value, low_ok in (
+        ('--rate', args.rate, False),
+        ('--delay', args.delay, True),
+        ('--max-time', args.max_time, False),
+    ):
+        if value is not None and not (
+            math.isfinite(value) and (value >= 0.0 if low_ok else value > 0.0)
+        ):
+            msg = f'{option}: must be a finite number {">=" if low_ok else ">"} 0, got {value!r}'
+            raise InputError(msg)
+
+
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``run`` to the ``hrbr-nav`` parser."""
     parser = subparsers.add_parser(
@@ -151,6 +197,7 @@ def run_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav run``."""
     from hrbr_fuzzy_nav.experiment import RunSpec, execute_run  # noqa: PLC0415 - lazy import
 
+    check_run_options(args)
     if args.plot is not None:
         check_output_file(args.plot, '--plot', make_parents=True)
     if args.trace is not None:

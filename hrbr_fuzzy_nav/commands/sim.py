@@ -122,7 +122,8 @@ def calibrate_command(args: argparse.Namespace) -> int:
             initial = vehicle.params
     if args.from_bag is not None:
         if args.quick or args.vehicle_config is not None:
-            msg = '--quick and --vehicle-config apply to the dynamic model, not to --from-bag'
+            option = '--quick' if args.quick else '--vehicle-config'
+            msg = f'{option}: applies to the dynamic model, not to --from-bag'
             raise InputError(msg)
         result = calibrate.calibrate_from_bag(
             args.from_bag, odom_topic=args.odom_topic, cmd_topic=args.cmd_topic, initial=initial

@@ -16,6 +16,7 @@ import json
 import os
 from pathlib import Path
 import random
+import re
 import subprocess
 import sys
 from typing import TYPE_CHECKING
@@ -158,22 +159,40 @@ CASES: tuple[Case, ...] = (
         'run --course speed_fast.yaml',
         f'error: speed_fast.yaml: speed: {SPEED}',
     ),
-    case('--max-angular-velocity 0', 'run --course ok.yaml --max-angular-velocity 0', 'max_angu'),
-    case('--lookahead-distance NaN', 'run --course ok.yaml --lookahead-distance nan', 'lookahead'),
-    case('--far-point-k 5', 'run --course ok.yaml --far-point-k 5', 'far_point_k'),
-    case('--far-point-k NaN', 'run --course ok.yaml --far-point-k nan', 'far_point_k'),
+    case(
+        '--max-angular-velocity 0',
+        'run --course ok.yaml --max-angular-velocity 0',
+        'error: --max-angular-velocity: must be a finite number in [0.01, 10] rad/s, got 0.0',
+    ),
+    case(
+        '--lookahead-distance NaN',
+        'run --course ok.yaml --lookahead-distance nan',
+        'error: --lookahead-distance: must be a finite number in [0.01, 10] m, got nan',
+    ),
+    case(
+        '--far-point-k 5',
+        'run --course ok.yaml --far-point-k 5',
+        'error: --far-point-k: must be a finite number in [0, 1], got 5.0',
+    ),
+    case('--far-point-k NaN', 'run --course ok.yaml --far-point-k nan', 'error: --far-point-k: '),
     case('missing --fis', 'run --course ok.yaml --fis missing.fis', 'missing.fis'),
     case('random-bytes --fis', 'run --course ok.yaml --fis random.fis', 'random.fis'),
     case('--fis is a folder', 'run --course ok.yaml --fis adir', 'adir'),
     case('empty --fis', 'run --course ok.yaml --fis empty.fis', 'empty.fis'),
-    case('--rate 0', 'run --course ok.yaml --rate 0', 'control_rate_hz'),
-    case('--rate -5', 'run --course ok.yaml --rate -5', 'control_rate_hz'),
-    case('--rate NaN', 'run --course ok.yaml --rate nan', 'control_rate_hz'),
-    case('--rate inf', 'run --course ok.yaml --rate inf', 'control_rate_hz'),
-    case('--delay -1', 'run --course ok.yaml --delay -1', 'delay_s'),
-    case('--delay NaN', 'run --course ok.yaml --delay nan', 'delay_s'),
-    case('--max-time 0', 'run --course ok.yaml --max-time 0', 'max_time_s'),
-    case('--max-time NaN', 'run --course ok.yaml --max-time nan', 'max_time_s'),
+    case(
+        '--rate 0', 'run --course ok.yaml --rate 0', 'error: --rate: must be a finite number > 0'
+    ),
+    case('--rate -5', 'run --course ok.yaml --rate -5', 'error: --rate: '),
+    case('--rate NaN', 'run --course ok.yaml --rate nan', 'error: --rate: '),
+    case('--rate inf', 'run --course ok.yaml --rate inf', 'error: --rate: '),
+    case(
+        '--delay -1',
+        'run --course ok.yaml --delay -1',
+        'error: --delay: must be a finite number >= 0',
+    ),
+    case('--delay NaN', 'run --course ok.yaml --delay nan', 'error: --delay: '),
+    case('--max-time 0', 'run --course ok.yaml --max-time 0', 'error: --max-time: '),
+    case('--max-time NaN', 'run --course ok.yaml --max-time nan', 'error: --max-time: '),
     case('missing vehicle config', 'run --course ok.yaml --vehicle-config missing.yaml', 'missi'),
     case('vehicle config folder', 'run --course ok.yaml --vehicle-config adir', 'adir'),
     case('empty vehicle config', 'run --course ok.yaml --vehicle-config empty.yaml', 'empty.y'),
@@ -433,6 +452,10 @@ def test_bad_input_exits_2_with_one_error_line_and_touches_nothing(
     else:
         assert len(lines) == 1, err
         assert lines[0].startswith('error: '), err
+        # The README's form: error: <file or option>: [<field>: ]<problem>, with the user's
+        # names (the option as typed, the file as given), never an internal parameter name.
+        assert re.match(r'^error: (--[a-z-]+|[^\s:]+(:\d+)?): \S', lines[0]), err
+        assert not re.match(r'^error: [a-z_]+_(?:mps|hz|s|m)\b', lines[0]), err
     assert bad.names in lines[-1], err
     assert _snapshot(workspace) == before
 

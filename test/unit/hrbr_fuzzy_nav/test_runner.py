@@ -111,10 +111,10 @@ def test_run_cli_prints_a_table(capsys: pytest.CaptureFixture[str]) -> None:
     ('argv', 'needle'),
     [
         (['--course', 'no_such_course'], 'no_such_course'),
-        (['--rate', '0'], 'control_rate_hz'),
+        (['--rate', '0'], '--rate'),
         (['--speed', '-1'], '--speed'),
-        (['--far-point-k', '1.5'], 'far_point_k'),
-        (['--delay', '-0.1'], 'delay_s'),
+        (['--far-point-k', '1.5'], '--far-point-k'),
+        (['--delay', '-0.1'], '--delay'),
     ],
 )
 def test_run_cli_bad_input_exits_2_with_one_line(
