@@ -916,7 +916,9 @@ def _to_odometry_clock(
     return CommandLog(t_s=t_s, linear_vel=commands.linear_vel, angular_vel=commands.angular_vel)
 
 
-_SHIFTS = (-1, 0, 1)
+_SHIFTS = (-3, -2, -1, 0, 1)
+"""How far a command may be from the last sample logged before it: up to three samples late
+(a loaded recorder), one early."""
 _SHIFT_COST = 0.01
 _SHARED_SAMPLE_COST = 1.0
 _REPEAT_SHARED_COST = 0.1
@@ -930,10 +932,11 @@ def _align_to_samples(
 
     The recorder takes its messages from several subscriptions, so the order in which it logs
     an odometry sample and the command answering it can swap: a command can be logged just
-    after the *next* sample (the simulator, in lockstep, steps as soon as it has the command)
-    or, less often, before the sample it answers. Each command is moved by at most one sample
-    from ``last_logged`` so that, in order, as few commands as possible share a sample or skip
-    one (dynamic programming over the three shifts; a shared or skipped sample costs 1, a
+    after the *next* sample or two (the simulator, in lockstep, steps as soon as it has the
+    command, and a loaded recorder falls behind) or, less often, before the sample it answers.
+    Each command is moved by at most :data:`_SHIFTS` samples from ``last_logged`` so that, in
+    order, as few commands as possible share a sample or skip one (dynamic programming over
+    the shifts; a shared or skipped sample costs 1, a
     sample shared by a repeat of the same command 0.1, a shift only 0.01, so that a run of
     swapped commands is shifted as a whole): a controller answering every pose gets one
     command per sample, and the repeats of a stop keep sharing one.
@@ -953,8 +956,9 @@ def _align_to_samples(
         return out
     base = last_logged.tolist()
     shared_cost = [_REPEAT_SHARED_COST if r else _SHARED_SAMPLE_COST for r in repeats.tolist()]
-    cost: list[list[float]] = [[math.inf] * 3 for _ in range(n)]
-    back = [[0] * 3 for _ in range(n)]
+    width = len(_SHIFTS)
+    cost: list[list[float]] = [[math.inf] * width for _ in range(n)]
+    back = [[0] * width for _ in range(n)]
     for s, shift in enumerate(_SHIFTS):
         if 0 <= base[0] + shift < n_samples:
             cost[0][s] = _SHIFT_COST * abs(shift)
@@ -975,7 +979,7 @@ def _align_to_samples(
                 if total < cost[j][s]:
                     cost[j][s] = total
                     back[j][s] = p
-    s = min(range(3), key=lambda k: cost[n - 1][k])
+    s = min(range(width), key=lambda k: cost[n - 1][k])
     for j in range(n - 1, -1, -1):
         out[j] = base[j] + _SHIFTS[s]
         s = back[j][s]

@@ -219,6 +219,7 @@ class EvaluatorNode(Node):
             'bag': str(self.bag_path),
             'course': self.course.name,
             'law': str(self.values['law']),
+            'speed_mps': self.speed_mps,
             'counts': counts,
             'stop_reason': interrupted or self.done_reason,
             'interrupted': bool(interrupted),

@@ -48,6 +48,7 @@ def test_the_three_processes_drive_the_course_files_speed(tmp_path: Path) -> Non
         timeout_s=120.0,
     )
     assert result.score['completed'] is True
+    assert result.score['speed_mps'] == 1.0  # the evaluator's scoring speed
     controller_log = (tmp_path / 'run' / 'hrbr_controller.log').read_text(encoding='utf-8')
     assert 'v = 1.0 m/s' in controller_log, controller_log
     commands = read_bag(result.bag_path).commands
