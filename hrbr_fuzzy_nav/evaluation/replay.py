@@ -917,8 +917,7 @@ def _to_odometry_clock(
 
 
 _SHIFTS = (-3, -2, -1, 0, 1)
-"""How far a command may be from the last sample logged before it: up to three samples late
-(a loaded recorder), one early."""
+"""How far :func:`_align_by_cost` may move a command from the last sample logged before it."""
 _SHIFT_COST = 0.01
 _SHARED_SAMPLE_COST = 1.0
 _REPEAT_SHARED_COST = 0.1
@@ -930,16 +929,14 @@ def _align_to_samples(
 ) -> npt.NDArray[np.intp]:
     """The odometry sample each command answers, from the last sample logged before it.
 
-    The recorder takes its messages from several subscriptions, so the order in which it logs
-    an odometry sample and the command answering it can swap: a command can be logged just
-    after the *next* sample or two (the simulator, in lockstep, steps as soon as it has the
-    command, and a loaded recorder falls behind) or, less often, before the sample it answers.
-    Each command is moved by at most :data:`_SHIFTS` samples from ``last_logged`` so that, in
-    order, as few commands as possible share a sample or skip one (dynamic programming over
-    the shifts; a shared or skipped sample costs 1, a
-    sample shared by a repeat of the same command 0.1, a shift only 0.01, so that a run of
-    swapped commands is shifted as a whole): a controller answering every pose gets one
-    command per sample, and the repeats of a stop keep sharing one.
+    The recorder takes its messages from several subscriptions, so it can log a command after
+    the next sample or several (the simulator, in lockstep, steps as soon as it has the
+    command, and a loaded recorder falls behind) or, less often, just before the sample it
+    answers. A controller answering each odometry message sends one command per sample, so
+    the n-th command answers the n-th sample: commands are matched by count for as long as
+    the log order agrees with that (each within one sample early and :data:`_MAX_LAG`
+    late); in lockstep that holds up to the stop sent at completion. The commands after are
+    placed by :func:`_align_by_cost`.
 
     Args:
         last_logged: per command, in log order, the index of the last odometry sample logged
@@ -949,6 +946,32 @@ def _align_to_samples(
 
     Returns:
         Per command, the index of its sample, non-decreasing, in [0, n_samples).
+    """
+    n = len(last_logged)
+    count = np.arange(n, dtype=np.intp)
+    lag = last_logged - count
+    agrees = (lag >= -1) & (lag <= _MAX_LAG) & (count < n_samples)
+    prefix = n if bool(np.all(agrees)) else int(np.argmin(agrees))
+    out = np.array(count)
+    if prefix < n:
+        rest = _align_by_cost(last_logged[prefix:], repeats[prefix:], n_samples)
+        out[prefix:] = np.maximum(rest, out[prefix - 1] if prefix else 0)
+    return out
+
+
+_MAX_LAG = 8
+"""The most samples a command is logged after the one it answers (a loaded recorder)."""
+
+
+def _align_by_cost(
+    last_logged: npt.NDArray[np.intp], repeats: npt.NDArray[np.bool_], n_samples: int
+) -> npt.NDArray[np.intp]:
+    """Place commands near ``last_logged`` so that few share a sample or skip one.
+
+    Each command is moved by at most :data:`_SHIFTS` samples so that, in order, as few
+    commands as possible share a sample or skip one (dynamic programming over the shifts; a
+    shared sample or each skipped one costs 1, a sample shared by a repeat of the same command
+    0.1, a shift only 0.01 per sample, so that a run of swapped commands moves as a whole).
     """
     n = len(last_logged)
     out = np.zeros(n, dtype=np.intp)
@@ -975,7 +998,7 @@ def _align_to_samples(
                 if slot == prev_slot:
                     total += shared_cost[j]
                 elif slot > prev_slot + 1:
-                    total += _SKIPPED_SAMPLE_COST
+                    total += _SKIPPED_SAMPLE_COST * (slot - prev_slot - 1)
                 if total < cost[j][s]:
                     cost[j][s] = total
                     back[j][s] = p

@@ -564,18 +564,38 @@ def test_log_timed_commands_move_onto_a_simulated_odometry_clock() -> None:
 def test_in_simulation_commands_take_the_stamp_of_the_pose_they_answer() -> None:
     from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
 
-    # Lockstep: sim time 0.02 s per sample, wall time anything. The command answering sample 1
-    # was logged after sample 2 (the simulator stepped on it at once) and the one answering
-    # sample 4 before sample 4 itself: the recorder's subscriptions swap their order. Then the
-    # stop at completion (sample 5) and two repeats of it.
-    odom_log_s = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
-    odom_header_s = np.linspace(0.0, 0.12, 7)
-    cmd_log_s = np.array([0.1, 2.1, 2.2, 3.1, 3.9, 5.1, 5.15, 5.2, 6.1])
-    omega = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.0, 0.0, 0.0, 0.0])
+    # Lockstep: sim time 0.02 s per sample, wall time anything; one command per sample. The
+    # recorder logged the command answering sample 1 after sample 2, the one answering sample
+    # 4 just before sample 4, and the stop answering sample 6 only after sample 9 (it fell
+    # behind); then two repeats of the stop.
+    odom_log_s = np.arange(10.0)
+    odom_header_s = np.linspace(0.0, 0.18, 10)
+    cmd_log_s = np.array([0.1, 2.1, 2.2, 3.1, 3.9, 5.1, 9.1, 9.2, 9.3])
+    omega = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.0, 0.0, 0.0])
     commands = CommandLog(t_s=cmd_log_s, linear_vel=np.sign(omega), angular_vel=omega)
     moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
-    expected = 0.02 * np.array([0, 1, 2, 3, 4, 5, 5, 5, 6])
-    np.testing.assert_allclose(moved.t_s, expected, atol=1e-12)
+    np.testing.assert_allclose(moved.t_s[:7], odom_header_s[:7], atol=1e-12)
+    assert np.all(np.diff(moved.t_s) >= 0.0)
     # Without /clock (a robot) the log time elapsed since the pose is kept.
     kept = _to_odometry_clock(commands, odom_log_s, odom_header_s)
     assert kept.t_s[1] == pytest.approx(0.04 + 0.02)
+
+
+def test_commands_that_do_not_follow_the_samples_one_to_one_are_placed_near_their_log_time() -> (
+    None
+):
+    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+
+    # Two commands per sample (a free-running controller at twice the odometry rate): no
+    # count matching; each stays on the sample logged before it, one swap repaired.
+    odom_log_s = np.arange(6.0)
+    odom_header_s = np.linspace(0.0, 0.1, 6)
+    cmd_log_s = np.array([0.2, 0.6, 1.2, 1.6, 3.1, 2.9, 3.2, 3.6, 4.2, 4.6])
+    cmd_log_s.sort()
+    commands = CommandLog(
+        t_s=cmd_log_s, linear_vel=np.ones(10), angular_vel=np.linspace(0.0, 1.0, 10)
+    )
+    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
+    slots = np.rint(moved.t_s / 0.02).astype(int)
+    assert np.all(np.abs(slots - np.floor(cmd_log_s)) <= 1)
+    assert np.all(np.diff(slots) >= 0)
