@@ -935,8 +935,8 @@ def _align_to_samples(
     answers. A controller answering each odometry message sends one command per sample, so
     the n-th command answers the n-th sample: commands are matched by count for as long as
     the log order agrees with that (each within one sample early and :data:`_MAX_LAG`
-    late); in lockstep that holds up to the stop sent at completion. The commands after are
-    placed by :func:`_align_by_cost`.
+    late, and mostly within one); in lockstep that holds up to the stop sent at completion.
+    The commands after are placed by :func:`_align_by_cost`.
 
     Args:
         last_logged: per command, in log order, the index of the last odometry sample logged
@@ -952,6 +952,8 @@ def _align_to_samples(
     lag = last_logged - count
     agrees = (lag >= -1) & (lag <= _MAX_LAG) & (count < n_samples)
     prefix = n if bool(np.all(agrees)) else int(np.argmin(agrees))
+    if prefix and float(np.median(lag[:prefix])) > 1.0:
+        prefix = 0  # mostly out of step: not one command per sample (a slower controller)
     out = np.array(count)
     if prefix < n:
         rest = _align_by_cost(last_logged[prefix:], repeats[prefix:], n_samples)
@@ -959,8 +961,9 @@ def _align_to_samples(
     return out
 
 
-_MAX_LAG = 8
-"""The most samples a command is logged after the one it answers (a loaded recorder)."""
+_MAX_LAG = 50
+"""The most samples a command may be logged after the one it answers: a recorder stalled for
+1 s of 50 Hz odometry while a lockstep simulator and the controller went on (seen: 12)."""
 
 
 def _align_by_cost(

@@ -599,3 +599,16 @@ def test_commands_that_do_not_follow_the_samples_one_to_one_are_placed_near_thei
     slots = np.rint(moved.t_s / 0.02).astype(int)
     assert np.all(np.abs(slots - np.floor(cmd_log_s)) <= 1)
     assert np.all(np.diff(slots) >= 0)
+
+
+def test_a_controller_slower_than_the_odometry_is_not_matched_by_count() -> None:
+    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+
+    # One command every third sample: matching the n-th command to the n-th sample would put
+    # the tenth command at 0.18 s instead of 0.54 s.
+    odom_log_s = np.arange(30.0)
+    odom_header_s = np.linspace(0.0, 0.58, 30)
+    cmd_log_s = np.arange(10) * 3.0 + 0.5
+    commands = CommandLog(t_s=cmd_log_s, linear_vel=np.ones(10), angular_vel=np.zeros(10))
+    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
+    np.testing.assert_allclose(moved.t_s, 0.06 * np.arange(10), atol=1e-12)
