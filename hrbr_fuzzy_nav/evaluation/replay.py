@@ -921,7 +921,6 @@ _SHIFTS = (-3, -2, -1, 0, 1)
 _SHIFT_COST = 0.01
 _SHARED_SAMPLE_COST = 1.0
 _REPEAT_SHARED_COST = 0.1
-_SKIPPED_SAMPLE_COST = 1.0
 
 
 def _align_to_samples(
@@ -969,12 +968,14 @@ _MAX_LAG = 50
 def _align_by_cost(
     last_logged: npt.NDArray[np.intp], repeats: npt.NDArray[np.bool_], n_samples: int
 ) -> npt.NDArray[np.intp]:
-    """Place commands near ``last_logged`` so that few share a sample or skip one.
+    """Place commands near ``last_logged`` so that few different commands share a sample.
 
-    Each command is moved by at most :data:`_SHIFTS` samples so that, in order, as few
-    commands as possible share a sample or skip one (dynamic programming over the shifts; a
-    shared sample or each skipped one costs 1, a sample shared by a repeat of the same command
-    0.1, a shift only 0.01 per sample, so that a run of swapped commands moves as a whole).
+    Two commands on one sample are what a swap in the log order leaves; each command is moved
+    by at most :data:`_SHIFTS` samples so that, in order, as few as possible share one
+    (dynamic programming over the shifts; a shared sample costs 1, a sample shared by a
+    repeat of the same command 0.1, a shift only 0.01 per sample, so that a run of swapped
+    commands moves as a whole; gaps cost nothing, a controller slower than the odometry
+    leaves them).
     """
     n = len(last_logged)
     out = np.zeros(n, dtype=np.intp)
@@ -1000,8 +1001,6 @@ def _align_by_cost(
                 total = cost[j - 1][p] + _SHIFT_COST * abs(shift)
                 if slot == prev_slot:
                     total += shared_cost[j]
-                elif slot > prev_slot + 1:
-                    total += _SKIPPED_SAMPLE_COST * (slot - prev_slot - 1)
                 if total < cost[j][s]:
                     cost[j][s] = total
                     back[j][s] = p
