@@ -608,7 +608,7 @@ def test_a_controller_slower_than_the_odometry_is_not_matched_by_count() -> None
     # the tenth command at 0.18 s instead of 0.54 s.
     odom_log_s = np.arange(30.0)
     odom_header_s = np.linspace(0.0, 0.58, 30)
-    cmd_log_s = np.arange(10) * 3.0 + 0.5
+    cmd_log_s = np.linspace(0.5, 27.5, 10)
     commands = CommandLog(t_s=cmd_log_s, linear_vel=np.ones(10), angular_vel=np.zeros(10))
     moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
     np.testing.assert_allclose(moved.t_s, 0.06 * np.arange(10), atol=1e-12)
