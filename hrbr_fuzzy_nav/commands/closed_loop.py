@@ -11,7 +11,8 @@ import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
-from hrbr_fuzzy_nav.errors import InputError, ParamError
+from hrbr_fuzzy_nav.commands.run import DEFAULT_COURSE, default_delays_text
+from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
 if TYPE_CHECKING:
@@ -33,7 +34,11 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         description='Start jackal_sim, hrbr_controller and hrbr_evaluator as three processes '
         'over DDS, wait for the course to finish, and print the evaluator score.',
     )
-    parser.add_argument('--course', default='course2_c', help='shipped course name or path')
+    parser.add_argument(
+        '--course',
+        default=DEFAULT_COURSE,
+        help=f'shipped course name or course YAML path (default {DEFAULT_COURSE})',
+    )
     parser.add_argument(
         '--law',
         choices=LAW_NAMES,
@@ -41,7 +46,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=['hrbr_fuzzy'],
         help='one or more laws, run one after the other (default hrbr_fuzzy)',
     )
-    parser.add_argument('--model', choices=('dynamic', 'kinematic'), default='dynamic')
+    parser.add_argument(
+        '--model',
+        choices=('dynamic', 'kinematic'),
+        default='dynamic',
+        help='simulator vehicle model (default dynamic = the Pinocchio Jackal; kinematic is '
+        'the fast calibrated stand-in)',
+    )
     pacing = parser.add_mutually_exclusive_group()
     pacing.add_argument(
         '--lockstep',
@@ -56,12 +67,17 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar='R',
         help='free-running at real-time factor R instead of lockstep',
     )
-    parser.add_argument('--speed', type=float, default=2.0, help='linear velocity [m/s]')
+    parser.add_argument(
+        '--speed',
+        type=float,
+        default=None,
+        help="commanded speed [m/s] (default: the course file's speed)",
+    )
     parser.add_argument(
         '--delay',
         type=float,
         default=None,
-        help='command delay [s] (default: the vehicle config, 0.075)',
+        help=f"command delay [s] (default: the model's config file: {default_delays_text()})",
     )
     parser.add_argument(
         '--out',
@@ -90,11 +106,10 @@ def check_arguments(args: argparse.Namespace) -> None:
         InputError: a number out of range, an unloadable course, or an ``--out`` that is not
             a folder; the message names the option.
     """
-    from hrbr_fuzzy_nav.control.settings import ControllerSettings  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
 
     for option, value, low, low_ok in (
-        ('--speed', args.speed, 0.0, False),
         ('--rate', args.rate, 0.0, True),
         ('--delay', args.delay, 0.0, True),
         ('--timeout', args.timeout, 0.0, False),
@@ -105,17 +120,12 @@ def check_arguments(args: argparse.Namespace) -> None:
             relation = '>=' if low_ok else '>'
             msg = f'{option}: must be a finite number {relation} {low:g}, got {value!r}'
             raise InputError(msg)
-    try:
-        ControllerSettings().with_values({'linear_velocity': args.speed})
-    except ParamError as err:
-        msg = f'--speed: {err}'
-        raise ParamError(msg) from None
+    resolve_speed(args.speed, course=load_course(args.course))
     if args.domain_id is not None and not 0 <= args.domain_id <= MAX_DOMAIN_ID:
         msg = f'--domain-id: must be in [0, {MAX_DOMAIN_ID}], got {args.domain_id}'
         raise InputError(msg)
     if args.out is not None:
         check_output_dir(args.out, '--out')
-    load_course(args.course)
 
 
 def closed_loop_command(args: argparse.Namespace) -> int:
@@ -209,4 +219,6 @@ def _plot(course: str, results: Sequence[ClosedLoopResult], out_path: Path, *, m
         for r in results
     ]
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    plot_runs(loaded, runs, out_path, title=f'{loaded.name}: {model} model, 3 processes over DDS')
+    laws = ', '.join(str(r.score.get('law')) for r in results)
+    title = f'{loaded.name}: {laws} ({model} model, 3 processes over DDS)'
+    plot_runs(loaded, runs, out_path, title=title)

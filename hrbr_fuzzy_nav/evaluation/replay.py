@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 import io
+import json
 import math
 from pathlib import Path
 import struct
@@ -43,9 +44,12 @@ from rosbags.typesys import Stores, get_typestore
 from hrbr_fuzzy_nav.errors import BagError, BagInputError
 from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
 from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
+from hrbr_fuzzy_nav.params import resolve_speed
 
 if TYPE_CHECKING:
     from collections.abc import Iterator, Mapping, Sequence
+
+    import numpy.typing as npt
 
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.metrics import Score
@@ -66,8 +70,14 @@ TWIST_TYPE = 'geometry_msgs/msg/Twist'
 TWIST_STAMPED_TYPE = 'geometry_msgs/msg/TwistStamped'
 COMMAND_TYPES = (TWIST_TYPE, TWIST_STAMPED_TYPE)
 """Message types accepted as the command topic."""
+PATH_TYPE = 'nav_msgs/msg/Path'
+"""The controller's ``~/course`` (latched): the waypoints it tracked."""
+CLOCK_TOPIC = '/clock'
+"""A bag holding this topic was recorded in simulation: its clock is the simulated one."""
 
-_DECODED_TYPES = frozenset({ODOMETRY_TYPE, *COMMAND_TYPES})
+STRING_TYPE = 'std_msgs/msg/String'
+"""The controller's ``~/status`` (JSON text): its ``law`` names the law that drove."""
+_DECODED_TYPES = frozenset({ODOMETRY_TYPE, PATH_TYPE, STRING_TYPE, *COMMAND_TYPES})
 _MCAP_MAGIC = b'\x89MCAP0\r\n'
 _FOOTER_OPCODE = b'\x02'
 _FOOTER_RECORD_SIZE = 1 + 8 + 8 + 8 + 4  # opcode, length, summary start/offset, crc
@@ -125,6 +135,18 @@ class _TwistStamped(Protocol):
     twist: _Twist
 
 
+class _PoseStamped(Protocol):
+    pose: _Pose
+
+
+class _PathMsg(Protocol):
+    poses: list[_PoseStamped]
+
+
+class _StringMsg(Protocol):
+    data: str
+
+
 @dataclass(frozen=True, slots=True)
 class BagData:
     """What :func:`read_bag` found in a bag.
@@ -142,6 +164,9 @@ class BagData:
         bytes_read: bytes of storage read up to the last complete record.
         bytes_total: size of the storage file(s).
         warnings: one line per problem found (incomplete recording, dropped messages, ...).
+        course_topic: the nav_msgs/Path topic of the controller's course, or None.
+        course_waypoints: its last message's points, shape (N, 2) [m], or None.
+        law: the law named by the controller's status (a topic ending in ``/status``), or None.
     """
 
     path: Path
@@ -156,6 +181,9 @@ class BagData:
     bytes_read: int
     bytes_total: int
     warnings: tuple[str, ...] = ()
+    course_topic: str | None = None
+    course_waypoints: FloatArray | None = None
+    law: str | None = None
 
     def summary(self) -> dict[str, object]:
         """Return the JSON-ready description of the bag (no arrays)."""
@@ -172,6 +200,7 @@ class BagData:
             'bytes_read': self.bytes_read,
             'bytes_total': self.bytes_total,
             'warnings': list(self.warnings),
+            'course_topic': self.course_topic,
         }
 
 
@@ -234,9 +263,15 @@ def read_bag(
         )
         warnings.extend(command_warnings)
         if commands is not None and cmd_from_log and time_source == 'header':
-            commands = _to_odometry_clock(commands, odom_log_s, trajectory.t_s)
+            commands = _to_odometry_clock(
+                commands, odom_log_s, trajectory.t_s, simulated=CLOCK_TOPIC in raw.topics
+            )
+    course_topic, course_waypoints = _decode_course(bag_path, raw.topics, raw.messages)
     return BagData(
         path=bag_path,
+        course_topic=course_topic,
+        course_waypoints=course_waypoints,
+        law=_decode_law(bag_path, raw.topics, raw.messages),
         trajectory=trajectory,
         commands=commands,
         odom_topic=odom,
@@ -291,7 +326,7 @@ def score_bag(
     result = score(
         bag.trajectory,
         course.waypoints,
-        speed_mps=course.speed_mps if speed_mps is None else speed_mps,
+        speed_mps=resolve_speed(speed_mps, course=course, option='speed_mps'),
         commands=bag.commands,
         max_angular_velocity=max_angular_velocity,
         far_point_k=far_point_k,
@@ -666,6 +701,44 @@ def _choose_cmd_topic(
     return topic, []
 
 
+def _decode_course(
+    path: Path, topics: Mapping[str, str], messages: Sequence[tuple[str, int, bytes]]
+) -> tuple[str | None, FloatArray | None]:
+    """The last nav_msgs/Path of the only Path topic (the controller's ``~/course``)."""
+    paths = sorted(t for t, msgtype in topics.items() if msgtype == PATH_TYPE)
+    if len(paths) != 1:
+        return None, None
+    topic = paths[0]
+    last = [data for msg_topic, _, data in messages if msg_topic == topic]
+    if not last:
+        return topic, None
+    decoded = cast('_PathMsg', _deserialize(path, topic, len(last) - 1, last[-1], PATH_TYPE))
+    points = np.asarray(
+        [(p.pose.position.x, p.pose.position.y) for p in decoded.poses], dtype=np.float64
+    ).reshape(-1, 2)
+    return topic, points
+
+
+def _decode_law(
+    path: Path, topics: Mapping[str, str], messages: Sequence[tuple[str, int, bytes]]
+) -> str | None:
+    """The ``law`` of the last controller status (std_msgs/String JSON on ``.../status``)."""
+    wanted = {
+        t for t, msgtype in topics.items() if msgtype == STRING_TYPE and t.endswith('/status')
+    }
+    for index, (topic, _, data) in enumerate(reversed(messages)):
+        if topic not in wanted:
+            continue
+        text = cast('_StringMsg', _deserialize(path, topic, index, data, STRING_TYPE)).data
+        try:
+            law = json.loads(text).get('law')
+        except (ValueError, AttributeError):
+            continue
+        if isinstance(law, str) and law:
+            return law
+    return None
+
+
 def _deserialize(path: Path, topic: str, index: int, data: bytes, msgtype: str) -> object:
     """Decode one CDR message with the Jazzy typestore."""
     try:
@@ -805,22 +878,134 @@ def _decode_commands(
 
 
 def _to_odometry_clock(
-    commands: CommandLog, odom_log_s: FloatArray, odom_header_s: FloatArray
+    commands: CommandLog,
+    odom_log_s: FloatArray,
+    odom_header_s: FloatArray,
+    *,
+    simulated: bool = False,
 ) -> CommandLog:
     """Put log-timed commands (plain Twist) on the odometry header clock.
 
-    In simulation the odometry is stamped in simulated time while the recorder logs wall time;
-    on a robot the two clocks may also differ. Each command is placed after the last odometry
-    sample logged before it by the log time elapsed since that sample, at most up to the next
-    sample's stamp: a controller answering each pose lands just after that pose, a free-running
-    one keeps its spacing. Commands before the first sample keep the first sample's offset.
+    In simulation (the bag holds ``/clock``) the odometry is stamped in simulated time while
+    the recorder logs wall time, and wall time says nothing about simulated time (a lockstep
+    run goes as fast as the processes allow): each command is placed at the stamp of the
+    odometry sample it answers, as an in-process run times it, found by
+    :func:`_align_to_samples`. On a robot (no ``/clock``) wall time is physical time: each
+    command is placed after the last odometry sample logged before it by the log time elapsed
+    since that sample, at most up to the next sample's stamp (a controller answering each
+    pose lands just after that pose, a free-running one keeps its spacing). Commands logged
+    before the first sample keep the first sample's offset.
     """
     idx = np.searchsorted(odom_log_s, commands.t_s, side='right') - 1
     prev = np.maximum(idx, 0)
-    nxt = np.minimum(prev + 1, len(odom_header_s) - 1)
-    elapsed_s = commands.t_s - odom_log_s[prev]
-    gap_s = np.where(nxt > prev, odom_header_s[nxt] - odom_header_s[prev], np.inf)
-    placed = odom_header_s[prev] + np.minimum(elapsed_s, gap_s)
     before = commands.t_s + (odom_header_s[0] - odom_log_s[0])
-    t_s = np.maximum.accumulate(np.where(idx < 0, before, placed))
+    if simulated:
+        answered = idx >= 0
+        same = np.zeros(len(commands), dtype=bool)
+        same[1:] = (np.diff(commands.linear_vel) == 0.0) & (np.diff(commands.angular_vel) == 0.0)
+        slots = _align_to_samples(idx[answered], same[answered], len(odom_header_s))
+        placed = np.array(before)
+        placed[answered] = odom_header_s[slots]
+        t_s = np.maximum.accumulate(placed)
+    else:
+        nxt = np.minimum(prev + 1, len(odom_header_s) - 1)
+        elapsed_s = commands.t_s - odom_log_s[prev]
+        gap_s = np.where(nxt > prev, odom_header_s[nxt] - odom_header_s[prev], np.inf)
+        placed = odom_header_s[prev] + np.minimum(elapsed_s, gap_s)
+        t_s = np.maximum.accumulate(np.where(idx < 0, before, placed))
     return CommandLog(t_s=t_s, linear_vel=commands.linear_vel, angular_vel=commands.angular_vel)
+
+
+_SHIFTS = (-3, -2, -1, 0, 1)
+"""How far :func:`_align_by_cost` may move a command from the last sample logged before it."""
+_SHIFT_COST = 0.01
+_SHARED_SAMPLE_COST = 1.0
+_REPEAT_SHARED_COST = 0.1
+
+
+def _align_to_samples(
+    last_logged: npt.NDArray[np.intp], repeats: npt.NDArray[np.bool_], n_samples: int
+) -> npt.NDArray[np.intp]:
+    """The odometry sample each command answers, from the last sample logged before it.
+
+    The recorder takes its messages from several subscriptions, so it can log a command after
+    the next sample or several (the simulator, in lockstep, steps as soon as it has the
+    command, and a loaded recorder falls behind) or, less often, just before the sample it
+    answers. A controller answering each odometry message sends one command per sample, so
+    the n-th command answers the n-th sample: commands are matched by count for as long as
+    the log order agrees with that (each within one sample early and :data:`_MAX_LAG`
+    late, and mostly within one); in lockstep that holds up to the stop sent at completion.
+    The commands after are placed by :func:`_align_by_cost`.
+
+    Args:
+        last_logged: per command, in log order, the index of the last odometry sample logged
+            before it (≥ 0).
+        repeats: per command, whether it repeats the previous one (same v and ω).
+        n_samples: the number of odometry samples.
+
+    Returns:
+        Per command, the index of its sample, non-decreasing, in [0, n_samples).
+    """
+    n = len(last_logged)
+    count = np.arange(n, dtype=np.intp)
+    lag = last_logged - count
+    agrees = (lag >= -1) & (lag <= _MAX_LAG) & (count < n_samples)
+    prefix = n if bool(np.all(agrees)) else int(np.argmin(agrees))
+    if prefix and float(np.median(lag[:prefix])) > 1.0:
+        prefix = 0  # mostly out of step: not one command per sample (a slower controller)
+    out = np.array(count)
+    if prefix < n:
+        rest = _align_by_cost(last_logged[prefix:], repeats[prefix:], n_samples)
+        out[prefix:] = np.maximum(rest, out[prefix - 1] if prefix else 0)
+    return out
+
+
+_MAX_LAG = 50
+"""The most samples a command may be logged after the one it answers: a recorder stalled for
+1 s of 50 Hz odometry while a lockstep simulator and the controller went on (seen: 12)."""
+
+
+def _align_by_cost(
+    last_logged: npt.NDArray[np.intp], repeats: npt.NDArray[np.bool_], n_samples: int
+) -> npt.NDArray[np.intp]:
+    """Place commands near ``last_logged`` so that few different commands share a sample.
+
+    Two commands on one sample are what a swap in the log order leaves; each command is moved
+    by at most :data:`_SHIFTS` samples so that, in order, as few as possible share one
+    (dynamic programming over the shifts; a shared sample costs 1, a sample shared by a
+    repeat of the same command 0.1, a shift only 0.01 per sample, so that a run of swapped
+    commands moves as a whole; gaps cost nothing, a controller slower than the odometry
+    leaves them).
+    """
+    n = len(last_logged)
+    out = np.zeros(n, dtype=np.intp)
+    if n == 0:
+        return out
+    base = last_logged.tolist()
+    shared_cost = [_REPEAT_SHARED_COST if r else _SHARED_SAMPLE_COST for r in repeats.tolist()]
+    width = len(_SHIFTS)
+    cost: list[list[float]] = [[math.inf] * width for _ in range(n)]
+    back = [[0] * width for _ in range(n)]
+    for s, shift in enumerate(_SHIFTS):
+        if 0 <= base[0] + shift < n_samples:
+            cost[0][s] = _SHIFT_COST * abs(shift)
+    for j in range(1, n):
+        for s, shift in enumerate(_SHIFTS):
+            slot = base[j] + shift
+            if not 0 <= slot < n_samples:
+                continue
+            for p, prev_shift in enumerate(_SHIFTS):
+                prev_slot = base[j - 1] + prev_shift
+                if cost[j - 1][p] == math.inf or slot < prev_slot:
+                    continue
+                total = cost[j - 1][p] + _SHIFT_COST * abs(shift)
+                if slot == prev_slot:
+                    total += shared_cost[j]
+                if total < cost[j][s]:
+                    cost[j][s] = total
+                    back[j][s] = p
+    s = min(range(width), key=lambda k: cost[n - 1][k])
+    for j in range(n - 1, -1, -1):
+        out[j] = base[j] + _SHIFTS[s]
+        s = back[j][s]
+    return out
