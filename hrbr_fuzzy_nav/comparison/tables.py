@@ -94,11 +94,12 @@ def _rescore_run_up(result: RunResult, job: Job) -> Score:
     """Score a rolling-start run on the original course, from the first waypoint on."""
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score  # noqa: PLC0415
+    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
 
     course = load_course(job.course)
     past = np.flatnonzero(result.column('segment') >= 1.0)
     first = int(past[0]) if past.size else 0
-    speed_mps = course.speed_mps if job.spec.speed_mps is None else job.spec.speed_mps
+    speed_mps = resolve_speed(job.spec.speed_mps, course=course)
     return score(
         Trajectory(
             t_s=result.column('t_s')[first:],
