@@ -26,6 +26,8 @@ from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
+    from hrbr_fuzzy_nav.types import Pose2D
+
 __all__ = [
     'ClosedLoopResult',
     'NodeProcess',
@@ -179,6 +181,18 @@ class ClosedLoopResult:
     wall_time_s: float
 
 
+def _anchor(
+    parameters: dict[str, dict[str, object]], course_frame: str, start_pose: Pose2D | None
+) -> None:
+    """Set ``course_frame`` on the controller and the evaluator, the start pose on the sim."""
+    parameters['hrbr_controller']['course_frame'] = course_frame
+    parameters['hrbr_evaluator']['course_frame'] = course_frame
+    if start_pose is not None:
+        parameters['jackal_sim'].update(
+            course='', initial_x=start_pose.x, initial_y=start_pose.y, initial_yaw=start_pose.yaw
+        )
+
+
 def run_closed_loop(
     *,
     course: str,
@@ -199,6 +213,8 @@ def run_closed_loop(
     plot: bool = False,
     extra_parameters: Mapping[str, Mapping[str, object]] | None = None,
     log: IO[str] | None = None,
+    course_frame: str = 'odom',
+    start_pose: Pose2D | None = None,
 ) -> ClosedLoopResult:
     """Run one course across three processes and return the evaluator's score.
 
@@ -221,6 +237,10 @@ def run_closed_loop(
         plot: the evaluator draws score.png.
         extra_parameters: more parameters per executable name.
         log: where to write progress lines (None: quiet).
+        course_frame: the controller's and the evaluator's ``course_frame`` (``odom`` or
+            ``start_pose``).
+        start_pose: where the simulated robot starts (``odom`` frame); None = the course's
+            start pose.
 
     Raises:
         InputError: ``out_dir`` exists already and is not empty.
@@ -264,6 +284,7 @@ def run_closed_loop(
             'plot': plot,
         },
     }
+    _anchor(parameters, course_frame, start_pose)
     for name, values in extra.items():
         parameters[name].update(values)
     started = time.monotonic()

@@ -6,7 +6,7 @@ A :class:`RunSpec` is small and picklable, so the same description runs in this 
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -40,6 +40,12 @@ class RunSpec:
         delay_s: command delay [s]; the vehicle config's if None.
         vehicle_config: vehicle config file; the shipped one if None.
         max_time_s: simulated time limit [s]; a multiple of the course time if None.
+        course_frame: ``odom`` (the course as written) or ``start_pose`` (placed so that its
+            start pose is the robot's start pose, issue 12).
+        start_pose: where the robot starts, (x [m], y [m], yaw [rad]); the course's start if
+            None.
+        speed_ramp_time_s: speed ramp from rest over this time [s]; 0 = off.
+        speed_ramp_distance_m: or over this distance of the nominal profile [m]; 0 = off.
     """
 
     course_name: str
@@ -55,6 +61,27 @@ class RunSpec:
     delay_s: float | None = None
     vehicle_config: str | None = None
     max_time_s: float | None = None
+    course_frame: str = 'odom'
+    start_pose: tuple[float, float, float] | None = None
+    speed_ramp_time_s: float = 0.0
+    speed_ramp_distance_m: float = 0.0
+
+    def with_field_options(
+        self,
+        *,
+        course_frame: str = 'odom',
+        start_pose: tuple[float, float, float] | None = None,
+        speed_ramp_time_s: float = 0.0,
+        speed_ramp_distance_m: float = 0.0,
+    ) -> RunSpec:
+        """Return a copy with the anchoring and speed-ramp options (issue 12)."""
+        return replace(
+            self,
+            course_frame=course_frame,
+            start_pose=start_pose,
+            speed_ramp_time_s=speed_ramp_time_s,
+            speed_ramp_distance_m=speed_ramp_distance_m,
+        )
 
     @classmethod
     def from_args(cls, args: argparse.Namespace) -> RunSpec:
@@ -93,8 +120,14 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         SimConfigError: a vehicle parameter is invalid.
     """
     from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415 - keeps imports light
+    from hrbr_fuzzy_nav.control.ramp import SpeedRamp  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415
+        place_course,
+        placement_for_start,
+    )
     from hrbr_fuzzy_nav.runner import default_max_time_s, run_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     course = load_course(spec.course_name)
@@ -107,6 +140,14 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         use_textbook_pure_pursuit=spec.use_textbook_pure_pursuit,
     )
     law = make_law(spec.law, params, fis_path=spec.fis_path)
+    ramp = SpeedRamp.from_settings(
+        ramp_time_s=spec.speed_ramp_time_s,
+        ramp_distance_m=spec.speed_ramp_distance_m,
+        speed_mps=speed_mps,
+    )
+    start = course.start if spec.start_pose is None else Pose2D(*spec.start_pose)
+    if spec.course_frame == 'start_pose':
+        course = place_course(course, placement_for_start(course.start, start))
     vehicle = make_vehicle(
         spec.model,
         delay_s=spec.delay_s,
@@ -127,6 +168,8 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
             control_rate_hz=spec.control_rate_hz,
             max_time_s=limit_s,
             on_progress=on_progress,
+            start=start,
+            ramp=ramp,
         )
 
     if not show_progress:

@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from pathlib import Path
 
     from hrbr_fuzzy_nav.control.base import PathTracker
+    from hrbr_fuzzy_nav.control.ramp import SpeedRamp
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.base import VehicleModel
@@ -105,6 +106,8 @@ def run_course(
     control_rate_hz: float = 50.0,
     max_time_s: float | None = None,
     on_progress: Callable[[float], None] | None = None,
+    start: Pose2D | None = None,
+    ramp: SpeedRamp | None = None,
 ) -> RunResult:
     """Drive ``course`` with ``law`` on ``vehicle`` and score the run.
 
@@ -118,6 +121,9 @@ def run_course(
         control_rate_hz: control rate [Hz] (50 Hz: the Jackal's odometry rate).
         max_time_s: stop after this much simulated time [s]; :func:`default_max_time_s` if None.
         on_progress: called with the simulated time [s] after each step (progress bars).
+        start: where the vehicle starts; ``course.start`` if None.
+        ramp: speed ramp applied to the law's command from t = 0 (the supervisor's
+            :class:`~hrbr_fuzzy_nav.control.ramp.SpeedRamp`); None = off.
 
     Raises:
         ParamError: a non-positive control rate or time limit.
@@ -131,7 +137,7 @@ def run_course(
         raise ParamError(msg)
     period_s = 1.0 / control_rate_hz
     max_steps = math.ceil(limit_s * control_rate_hz)
-    start = course.start
+    start = course.start if start is None else start
     state = vehicle.reset(x_m=start.x, y_m=start.y, yaw_rad=start.yaw)
     law.reset(course.waypoints)
     rows: list[tuple[float, ...]] = []
@@ -139,6 +145,8 @@ def run_course(
     for step in range(max_steps + 1):
         t_s = step * period_s
         command = law.step(Pose2D(state.x_m, state.y_m, state.yaw_rad), t_s)
+        if ramp is not None:
+            command = ramp.apply(command, t_s)
         diag = law.diagnostics
         errors = diag.errors
         rows.append(

@@ -11,6 +11,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.commands.run import add_anchoring_arguments, start_pose_argument
 from hrbr_fuzzy_nav.errors import InputError, ParamError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
@@ -80,6 +81,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--json', action='store_true', help='print one JSON object per law, one per line'
     )
     parser.add_argument('--timeout', type=float, default=1800.0, help='wall-clock limit [s]')
+    add_anchoring_arguments(parser)
     parser.set_defaults(handler=closed_loop_command)
 
 
@@ -116,6 +118,7 @@ def check_arguments(args: argparse.Namespace) -> None:
     if args.out is not None:
         check_output_dir(args.out, '--out')
     load_course(args.course)
+    start_pose_argument(args)
 
 
 def closed_loop_command(args: argparse.Namespace) -> int:
@@ -145,6 +148,8 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             timeout_s=args.timeout,
             plot=args.plot is not None,
             log=None if args.json else sys.stderr,
+            course_frame=args.course_frame,
+            start_pose=start_pose_argument(args),
         )
         results.append(result)
         if args.json:

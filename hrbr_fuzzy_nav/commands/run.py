@@ -4,17 +4,27 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_file
+from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.runner import RunResult
+    from hrbr_fuzzy_nav.types import Pose2D
 
-__all__ = ['add_law_arguments', 'add_model_arguments', 'format_score_table', 'register']
+__all__ = [
+    'add_anchoring_arguments',
+    'add_law_arguments',
+    'add_model_arguments',
+    'format_score_table',
+    'register',
+    'start_pose_argument',
+]
 
 MODEL_NAMES = ('kinematic', 'dynamic')
 
@@ -88,6 +98,45 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_anchoring_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``--course-frame`` and ``--start-pose`` (issue 12), shared by run and closed-loop."""
+    parser.add_argument(
+        '--course-frame',
+        choices=('odom', 'start_pose'),
+        default='odom',
+        help='odom: the course as written (default); start_pose: placed so that its start '
+        'pose is the robot pose at the start',
+    )
+    parser.add_argument(
+        '--start-pose',
+        type=float,
+        nargs=3,
+        default=None,
+        metavar=('X', 'Y', 'YAW'),
+        help="where the simulated robot starts [m m rad] (default: the course's start pose)",
+    )
+
+
+def start_pose_argument(args: argparse.Namespace) -> Pose2D | None:
+    """Return ``--start-pose`` as a pose, or None.
+
+    Raises:
+        InputError: a non-finite number, or a yaw outside [−π, π].
+    """
+    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
+
+    if args.start_pose is None:
+        return None
+    x, y, yaw = (float(v) for v in args.start_pose)
+    if not all(math.isfinite(v) for v in (x, y, yaw)):
+        msg = f'--start-pose: X Y YAW must be finite numbers, got {x!r} {y!r} {yaw!r}'
+        raise InputError(msg)
+    if not -math.pi <= yaw <= math.pi:
+        msg = f'--start-pose: YAW must be in [-pi, pi] rad, got {yaw!r}'
+        raise InputError(msg)
+    return Pose2D(x, y, yaw)
+
+
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``run`` to the ``hrbr-nav`` parser."""
     parser = subparsers.add_parser(
@@ -100,6 +149,22 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument('--plot', type=Path, default=None, help='write a PNG of the run')
     parser.add_argument('--json', action='store_true', help='print the metrics as one JSON object')
     parser.add_argument('--trace', type=Path, default=None, help='write a per-step CSV trace')
+    add_anchoring_arguments(parser)
+    ramp = parser.add_mutually_exclusive_group()
+    ramp.add_argument(
+        '--speed-ramp-time',
+        type=float,
+        default=0.0,
+        metavar='S',
+        help='ramp v and ω from 0 to the set speed over S seconds (default 0 = off)',
+    )
+    ramp.add_argument(
+        '--speed-ramp-distance',
+        type=float,
+        default=0.0,
+        metavar='M',
+        help='... or over M metres of the nominal profile (default 0 = off)',
+    )
     parser.set_defaults(handler=run_command)
 
 
@@ -130,7 +195,13 @@ def run_command(args: argparse.Namespace) -> int:
         check_output_file(args.plot, '--plot', make_parents=True)
     if args.trace is not None:
         check_output_file(args.trace, '--trace')
-    spec = RunSpec.from_args(args)
+    start = start_pose_argument(args)
+    spec = RunSpec.from_args(args).with_field_options(
+        course_frame=args.course_frame,
+        start_pose=None if start is None else (start.x, start.y, start.yaw),
+        speed_ramp_time_s=args.speed_ramp_time,
+        speed_ramp_distance_m=args.speed_ramp_distance,
+    )
     result = execute_run(spec, show_progress=not args.json)
     if args.trace is not None:
         from hrbr_fuzzy_nav.runner import write_trace_csv  # noqa: PLC0415

@@ -64,6 +64,14 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         '--far-point-k', type=float, default=0.95, help='far point factor k (default 0.95)'
     )
+    parser.add_argument(
+        '--course-frame',
+        choices=('odom', 'start_pose'),
+        default=None,
+        help='where the course lies (default: as the controller recorded it in the bag, '
+        'else odom); start_pose without a recorded placement puts the course start on the '
+        'first odometry sample',
+    )
     parser.add_argument('--json', action='store_true', help='print one JSON object')
     parser.add_argument('--plot', type=Path, default=None, help='write a PNG of the run')
     parser.set_defaults(handler=score_command)
@@ -102,8 +110,12 @@ def format_bag_score(score: Score, bag: BagData, course: Course, speed_mps: floa
 
 def score_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav score``."""
-    from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.evaluation.replay import (  # noqa: PLC0415 - lazy import
+        resolve_placement,
+        score_bag,
+    )
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.placement import place_course, pose_to_mapping  # noqa: PLC0415
 
     for option, value in (
         ('--speed', args.speed),
@@ -127,7 +139,10 @@ def score_command(args: argparse.Namespace) -> int:
         cmd_topic=args.cmd_topic,
         max_angular_velocity=args.max_angular_velocity,
         far_point_k=args.far_point_k,
+        course_frame=args.course_frame,
     )
+    placement = resolve_placement(bag, course, args.course_frame)
+    course = place_course(course, placement)
     for warning in bag.warnings:
         print(f'warning: {warning}', file=sys.stderr)
     if args.plot is not None:
@@ -146,12 +161,18 @@ def score_command(args: argparse.Namespace) -> int:
             **bag.summary(),
             'course': course.name,
             'speed_mps': speed_mps,
+            'placement': pose_to_mapping(placement),
         }
         if args.plot is not None:
             result['plot'] = str(args.plot)
         print(json.dumps(result, sort_keys=True))
     else:
         print(format_bag_score(score, bag, course, speed_mps))
+        print(
+            f'  course placement     x {placement.x:.4f} m, y {placement.y:.4f} m, '
+            f'yaw {placement.yaw:.4f} rad'
+            + (f'\n  aborted              {bag.abort_reason}' if bag.abort_reason else '')
+        )
         if args.plot is not None:
             print(f'plot: {args.plot}', file=sys.stderr)
     return 0

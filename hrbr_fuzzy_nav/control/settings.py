@@ -14,6 +14,7 @@ import math
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.errors import InputError, ParamError
+from hrbr_fuzzy_nav.geometry.placement import COURSE_FRAMES
 from hrbr_fuzzy_nav.params import LAW_NAMES, LAW_PARAM_SCHEMA, LawParams
 
 if TYPE_CHECKING:
@@ -24,6 +25,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     'CONTROLLER_SETTINGS_SCHEMA',
+    'FIELD_SETTINGS_SCHEMA',
     'ControllerSettings',
     'SettingSpec',
     'build_controller',
@@ -43,6 +45,51 @@ class SettingSpec:
     choices: tuple[str, ...] = ()
     read_only: bool = False
 
+
+FIELD_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
+    SettingSpec('autostart', True, 'track as soon as odometry arrives; false = wait for ~/start'),
+    SettingSpec(
+        'course_frame',
+        'odom',
+        'odom = the course as written; start_pose = placed at the robot pose at the start',
+        choices=COURSE_FRAMES,
+    ),
+    SettingSpec(
+        'max_cross_track_error',
+        0.0,
+        'geofence: |dist_err_line| beyond this aborts the run [m]; 0 = off',
+        0.0,
+        100.0,
+    ),
+    SettingSpec(
+        'max_heading_error',
+        0.0,
+        'geofence: |theta_near| beyond this aborts the run [rad]; 0 = off',
+        0.0,
+        math.pi,
+    ),
+    SettingSpec(
+        'speed_ramp_time',
+        0.0,
+        'ramp v (and ω) from 0 to the set speed over this time [s]; 0 = off',
+        0.0,
+        60.0,
+    ),
+    SettingSpec(
+        'speed_ramp_distance',
+        0.0,
+        'or over this distance of the nominal profile [m]; 0 = off',
+        0.0,
+        100.0,
+    ),
+    SettingSpec(
+        'dry_run',
+        False,
+        'publish the commands on ~/cmd_vel_dry only, never on the command topic',
+        read_only=True,
+    ),
+)
+"""The parameters of field operation (issue 12); defaults keep the simulation behaviour."""
 
 CONTROLLER_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
     SettingSpec('law', 'hrbr_fuzzy', 'control law', choices=LAW_NAMES),
@@ -84,6 +131,7 @@ CONTROLLER_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
     ),
     SettingSpec('odom_frame_id', 'odom', 'frame of the course and the aim point'),
     SettingSpec('base_frame_id', 'base_link', 'frame id of stamped commands'),
+    *FIELD_SETTINGS_SCHEMA,
 )
 
 
@@ -108,6 +156,13 @@ class ControllerSettings:
     cmd_topic: str = 'cmd_vel'
     odom_frame_id: str = 'odom'
     base_frame_id: str = 'base_link'
+    autostart: bool = True
+    course_frame: str = 'odom'
+    max_cross_track_error: float = 0.0
+    max_heading_error: float = 0.0
+    speed_ramp_time: float = 0.0
+    speed_ramp_distance: float = 0.0
+    dry_run: bool = False
 
     def with_values(self, values: Mapping[str, object]) -> ControllerSettings:
         """Return a copy with ``values`` applied after checking each against the schema.
@@ -184,9 +239,21 @@ def build_controller(settings: ControllerSettings) -> tuple[Course, Supervisor]:
         field = 'fis_file' if settings.fis_file and settings.law == 'hrbr_fuzzy' else 'law'
         msg = f'{field}: {err}'
         raise type(err)(msg) from None
+    from hrbr_fuzzy_nav.control.geofence import Geofence  # noqa: PLC0415
+    from hrbr_fuzzy_nav.control.ramp import SpeedRamp  # noqa: PLC0415
+
+    ramp = SpeedRamp.from_settings(
+        ramp_time_s=settings.speed_ramp_time,
+        ramp_distance_m=settings.speed_ramp_distance,
+        speed_mps=settings.linear_velocity,
+    )
     return course, Supervisor(
         law,
         course.waypoints,
         odom_timeout_s=settings.odom_timeout,
         start_at_nearest=settings.start_at_nearest_segment,
+        autostart=settings.autostart,
+        anchor_start=course.start if settings.course_frame == 'start_pose' else None,
+        geofence=Geofence(settings.max_cross_track_error, settings.max_heading_error),
+        ramp=ramp,
     )

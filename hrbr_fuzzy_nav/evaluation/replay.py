@@ -21,12 +21,18 @@ Arrays handed to the one :func:`hrbr_fuzzy_nav.metrics.score` (via :func:`score_
 * commands (``geometry_msgs/msg/Twist`` → log time; ``geometry_msgs/msg/TwistStamped`` → header
   stamp, or log time when every stamp is zero) → :class:`~hrbr_fuzzy_nav.metrics.CommandLog`
   of ``linear.x`` [m/s] and ``angular.z`` [rad/s].
+* the controller's status (``std_msgs/msg/String`` holding JSON, any String topic whose
+  messages parse as such) → :attr:`BagData.placement` (the course's placement with
+  ``course_frame: start_pose``, issue 12) and :attr:`BagData.abort_reason` (a geofence abort).
+  :func:`score_bag` scores against the recorded placement unless told otherwise
+  (:func:`resolve_placement`), so a bag scores the same without being told it again.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 import io
+import json
 import math
 from pathlib import Path
 import struct
@@ -42,7 +48,14 @@ from rosbags.typesys import Stores, get_typestore
 
 from hrbr_fuzzy_nav.errors import BagError, BagInputError
 from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
+from hrbr_fuzzy_nav.geometry.placement import (
+    IDENTITY,
+    place_course,
+    placement_for_start,
+    pose_from_mapping,
+)
 from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
+from hrbr_fuzzy_nav.types import Pose2D
 
 if TYPE_CHECKING:
     from collections.abc import Iterator, Mapping, Sequence
@@ -58,6 +71,7 @@ __all__ = [
     'BagData',
     'plot_run',
     'read_bag',
+    'resolve_placement',
     'score_bag',
 ]
 
@@ -66,8 +80,9 @@ TWIST_TYPE = 'geometry_msgs/msg/Twist'
 TWIST_STAMPED_TYPE = 'geometry_msgs/msg/TwistStamped'
 COMMAND_TYPES = (TWIST_TYPE, TWIST_STAMPED_TYPE)
 """Message types accepted as the command topic."""
+STRING_TYPE = 'std_msgs/msg/String'
 
-_DECODED_TYPES = frozenset({ODOMETRY_TYPE, *COMMAND_TYPES})
+_DECODED_TYPES = frozenset({ODOMETRY_TYPE, *COMMAND_TYPES, STRING_TYPE})
 _MCAP_MAGIC = b'\x89MCAP0\r\n'
 _FOOTER_OPCODE = b'\x02'
 _FOOTER_RECORD_SIZE = 1 + 8 + 8 + 8 + 4  # opcode, length, summary start/offset, crc
@@ -125,6 +140,10 @@ class _TwistStamped(Protocol):
     twist: _Twist
 
 
+class _String(Protocol):
+    data: str
+
+
 @dataclass(frozen=True, slots=True)
 class BagData:
     """What :func:`read_bag` found in a bag.
@@ -142,6 +161,10 @@ class BagData:
         bytes_read: bytes of storage read up to the last complete record.
         bytes_total: size of the storage file(s).
         warnings: one line per problem found (incomplete recording, dropped messages, ...).
+        course_frame: the controller's ``course_frame`` from its last status, or None.
+        placement: the course's placement ``oMc`` from the controller's last status that has
+            one (``course_frame: start_pose``), or None.
+        abort_reason: the reason of a geofence abort (status ``aborted``), or ''.
     """
 
     path: Path
@@ -156,6 +179,9 @@ class BagData:
     bytes_read: int
     bytes_total: int
     warnings: tuple[str, ...] = ()
+    course_frame: str | None = None
+    placement: Pose2D | None = None
+    abort_reason: str = ''
 
     def summary(self) -> dict[str, object]:
         """Return the JSON-ready description of the bag (no arrays)."""
@@ -172,6 +198,9 @@ class BagData:
             'bytes_read': self.bytes_read,
             'bytes_total': self.bytes_total,
             'warnings': list(self.warnings),
+            'recorded_course_frame': self.course_frame,
+            'aborted': bool(self.abort_reason),
+            'abort_reason': self.abort_reason,
         }
 
 
@@ -227,6 +256,7 @@ def read_bag(
         raise BagInputError(msg) from None
     warnings = [*raw.warnings, *cmd_warnings]
     warnings.extend(odom_warnings)
+    course_frame, placement, abort_reason = _controller_status(bag_path, raw)
     commands: CommandLog | None = None
     if cmd is not None:
         commands, command_warnings, cmd_from_log = _decode_commands(
@@ -248,7 +278,63 @@ def read_bag(
         bytes_read=raw.bytes_read,
         bytes_total=raw.bytes_total,
         warnings=tuple(warnings),
+        course_frame=course_frame,
+        placement=placement,
+        abort_reason=abort_reason,
     )
+
+
+def _controller_status(path: Path, raw: _RawBag) -> tuple[str | None, Pose2D | None, str]:
+    """The course frame, the last placement and an abort reason from recorded status JSON."""
+    course_frame: str | None = None
+    placement: Pose2D | None = None
+    abort_reason = ''
+    for index, (topic, _, data) in enumerate(raw.messages):
+        if raw.topics.get(topic) != STRING_TYPE:
+            continue
+        text = cast('_String', _deserialize(path, topic, index, data, STRING_TYPE)).data
+        try:
+            status = json.loads(text)
+        except ValueError:
+            continue
+        if not isinstance(status, dict) or 'state' not in status:
+            continue
+        frame = status.get('course_frame')
+        if isinstance(frame, str):
+            course_frame = frame
+        placed = pose_from_mapping(status.get('placement'))
+        if placed is not None:
+            placement = placed
+        if status['state'] == 'aborted' and not abort_reason:
+            abort_reason = str(status.get('reason', 'aborted'))
+    return course_frame, placement, abort_reason
+
+
+def resolve_placement(bag: BagData, course: Course, course_frame: str | None = None) -> Pose2D:
+    """Return the placement ``oMc`` of the course to score ``bag`` against.
+
+    Args:
+        bag: what :func:`read_bag` returned.
+        course: the course as written.
+        course_frame: ``odom`` (the course as written), ``start_pose`` (the placement the
+            controller recorded, else the one that puts the course's start on the first
+            odometry sample), or None: the recorded placement if there is one, else ``odom``.
+
+    Raises:
+        BagInputError: an unknown ``course_frame``.
+    """
+    if course_frame is None:
+        return IDENTITY if bag.placement is None else bag.placement
+    if course_frame == 'odom':
+        return IDENTITY
+    if course_frame != 'start_pose':
+        msg = f'course_frame: must be odom or start_pose, got {course_frame!r}'
+        raise BagInputError(msg)
+    if bag.placement is not None:
+        return bag.placement
+    traj = bag.trajectory
+    first = Pose2D(float(traj.x_m[0]), float(traj.y_m[0]), float(traj.yaw_rad[0]))
+    return placement_for_start(course.start, first)
 
 
 def score_bag(
@@ -260,6 +346,7 @@ def score_bag(
     cmd_topic: str | None = None,
     max_angular_velocity: float = 4.0,
     far_point_k: float = 0.95,
+    course_frame: str | None = None,
 ) -> tuple[Score, BagData]:
     """Score a recorded run against a course with the one :func:`hrbr_fuzzy_nav.metrics.score`.
 
@@ -274,6 +361,7 @@ def score_bag(
         max_angular_velocity: the controller's yaw-rate limit [rad/s], for the saturation
             metrics.
         far_point_k: the far-point ratio k of PAPER.md §2, for the reconstructed errors.
+        course_frame: where the course lies (:func:`resolve_placement`); None = as recorded.
 
     Returns:
         The score and the bag description.
@@ -288,6 +376,7 @@ def score_bag(
 
         course = load_course(course)
     bag = read_bag(path, odom_topic=odom_topic, cmd_topic=cmd_topic)
+    course = place_course(course, resolve_placement(bag, course, course_frame))
     result = score(
         bag.trajectory,
         course.waypoints,

@@ -10,6 +10,11 @@ supervisor, publish. Topics (relative, so a namespace and remapping apply):
   theta_lookahead, dist_err_target, segment, unsaturated ω), ``~/fired_rules``
   (std_msgs/Int32MultiArray), ``~/status`` (std_msgs/String holding JSON, transient local)
 * service ``~/reset`` (std_srvs/Trigger): restart the course (``Supervisor.reset``)
+* services ``~/start`` and ``~/stop`` (std_srvs/Trigger): allow tracking (needed once with
+  ``autostart: false``) and stop the robot ("stopped by request") until the next start
+* with ``dry_run`` the commands go to ``~/cmd_vel_dry`` and nothing to the command topic
+* with ``course_frame: start_pose`` ``~/course`` is the course as placed at the start pose,
+  published once it is placed; the status then holds the placement (``x``, ``y``, ``yaw``)
 
 The robot is told to stop (a zero command, several times) when the course is complete, when
 odometry is stale or unusable, and on SIGINT/SIGTERM.
@@ -40,6 +45,7 @@ from hrbr_fuzzy_nav.control.settings import (
 )
 from hrbr_fuzzy_nav.control.supervisor import STOP_COMMAND, Status
 from hrbr_fuzzy_nav.errors import ControlError, HrbrFuzzyNavError
+from hrbr_fuzzy_nav.geometry.placement import pose_to_mapping
 from hrbr_fuzzy_nav.ros.conversions import (
     command_to_twist,
     command_to_twist_stamped,
@@ -57,7 +63,7 @@ if TYPE_CHECKING:
 
     from hrbr_fuzzy_nav.control.base import Diagnostics
     from hrbr_fuzzy_nav.control.supervisor import SupervisorOutput
-    from hrbr_fuzzy_nav.types import Command
+    from hrbr_fuzzy_nav.types import Command, Pose2D
 
 __all__ = ['ControllerNode', 'main']
 
@@ -93,10 +99,13 @@ class ControllerNode(Node):
         self._last_log_s: dict[str, float] = {}
         self._diagnostics_slot = -1
         self._status = Status.WAITING
+        self._published_placement: Pose2D | None = None
 
         stamped = self.settings.cmd_vel_stamped
         self._cmd_pub = self.create_publisher(
-            TwistStamped if stamped else Twist, self.settings.cmd_topic, 10
+            TwistStamped if stamped else Twist,
+            '~/cmd_vel_dry' if self.settings.dry_run else self.settings.cmd_topic,
+            10,
         )
         self._path_pub = self.create_publisher(Path, '~/course', LATCHED)
         self._status_pub = self.create_publisher(String, '~/status', LATCHED)
@@ -109,14 +118,20 @@ class ControllerNode(Node):
         self._timer: Timer | None = None
         self._configure_timers()
         self.create_service(Trigger, '~/reset', self._on_reset)
+        self.create_service(Trigger, '~/start', self._on_start)
+        self.create_service(Trigger, '~/stop', self._on_stop)
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
         self._publish_course()
-        self._publish_status(Status.WAITING, 'waiting for odometry')
+        self._publish_status(Status.WAITING, self._waiting_reason())
         self.get_logger().info(
             f'law {self.settings.law} on course {self.course.name} '
             f'({len(self.course.waypoints)} waypoints, {self.course.length_m:.2f} m), '
             f'v = {self.settings.linear_velocity} m/s'
+        )
+        self.get_logger().info(
+            f'course_frame {self.settings.course_frame}, autostart {self.settings.autostart}'
+            + (', dry run: commands on ~/cmd_vel_dry only' if self.settings.dry_run else '')
         )
 
     # -- time and logging -------------------------------------------------------------
@@ -152,7 +167,9 @@ class ControllerNode(Node):
         self._configure_timers()
         self._publish_course()
         self._send_stop()
-        self._publish_status(Status.WAITING, 'parameters changed: tracking restarted')
+        self._publish_status(
+            Status.WAITING, f'parameters changed: tracking restarted; {self._waiting_reason()}'
+        )
         self.get_logger().info(f'now {settings.law} on course {self.course.name}')
 
     def _configure_timers(self) -> None:
@@ -178,11 +195,34 @@ class ControllerNode(Node):
             self._send_stop()
         self.supervisor.reset()
         self._publish_course()
-        self._publish_status(Status.WAITING, 'reset: waiting for odometry')
+        self._publish_status(Status.WAITING, f'reset: {self._waiting_reason()}')
         self.get_logger().info(f'reset: course {self.course.name} restarted')
         response.success = True
         response.message = f'course {self.course.name} restarted'
         return response
+
+    def _on_start(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:  # noqa: ARG002
+        """Allow tracking; it begins with the next control decision (the next odometry)."""
+        response.message = self.supervisor.start()
+        response.success = bool(response.message)
+        if not response.success:
+            response.message = 'course complete: call ~/reset to drive it again'
+        elif self._status is not Status.RUNNING:
+            self._publish_status(Status.WAITING, 'started: waiting for odometry')
+        self.get_logger().info(f'~/start: {response.message}')
+        return response
+
+    def _on_stop(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:  # noqa: ARG002
+        """Stop the robot now (zero command, status "stopped by request") until ~/start."""
+        self.supervisor.stop()
+        self._act(self.supervisor.decide(self._now_s()))
+        response.success = True
+        response.message = 'stopped by request'
+        self.get_logger().info('~/stop: robot stopped')
+        return response
+
+    def _waiting_reason(self) -> str:
+        return 'waiting for odometry' if self.supervisor.armed else 'waiting for ~/start'
 
     # -- callbacks --------------------------------------------------------------------
     def _on_odometry(self, msg: Odometry) -> None:
@@ -230,8 +270,10 @@ class ControllerNode(Node):
     # -- output -----------------------------------------------------------------------
     def _act(self, out: SupervisorOutput) -> None:
         if out.changed:
+            if self.supervisor.placement != self._published_placement:
+                self._publish_course()  # just anchored at the start pose: before the status
             self._publish_status(out.status, out.reason)
-            if out.status is Status.STOPPED:
+            if out.status in (Status.STOPPED, Status.ABORTED):
                 # One line per kind of stop (the text before the first ':'), throttled: a
                 # stream that flips between good and bad odometry must not log per message.
                 kind = out.reason.split(':', 1)[0]
@@ -304,9 +346,14 @@ class ControllerNode(Node):
             self._publish_command(STOP_COMMAND)
 
     def _publish_course(self) -> None:
+        """Publish the course as the law tracks it (nothing while it waits to be placed)."""
+        waypoints = self.supervisor.placed_waypoints
+        self._published_placement = self.supervisor.placement
+        if waypoints is None:
+            return
         self._path_pub.publish(
             waypoints_to_path(
-                self.course.waypoints,
+                waypoints,
                 frame_id=self.settings.odom_frame_id,
                 stamp=self.get_clock().now().to_msg(),
             )
@@ -324,10 +371,20 @@ class ControllerNode(Node):
                         'course': self.course.name,
                         'commands_published': self.commands_published,
                         'odometry_received': self.odometry_received,
+                        **self._field_status(),
                     }
                 )
             )
         )
+
+    def _field_status(self) -> dict[str, object]:
+        """The anchoring and dry-run part of the status (read back by ``hrbr-nav score``)."""
+        placement = self.supervisor.placement
+        return {
+            'course_frame': self.settings.course_frame,
+            'placement': None if placement is None else pose_to_mapping(placement),
+            'dry_run': self.settings.dry_run,
+        }
 
     def shutdown(self, reason: str) -> None:
         """Stop the robot and publish the final status (call before the context goes)."""

@@ -8,6 +8,11 @@ message); then the bag is closed, scored from disk by
 :func:`~hrbr_fuzzy_nav.evaluation.replay.score_bag` (the same code that scores a bag from a real
 robot) and ``score.json`` (and ``score.png`` with ``plot``) is written beside it. On SIGINT or
 SIGTERM the bag is closed readable and ``score.json`` marks the run incomplete.
+
+A status ``aborted`` (the controller's geofence) also ends the recording; ``score.json`` then
+says ``aborted: true`` with the controller's reason. With ``course_frame: start_pose`` the run
+is scored against the placement the controller recorded in its status (else the one that puts
+the course's start on the first odometry), and ``score.json`` holds it (``placement``).
 """
 
 from __future__ import annotations
@@ -33,6 +38,12 @@ from std_msgs.msg import String
 
 from hrbr_fuzzy_nav.control.settings import SettingSpec
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
+from hrbr_fuzzy_nav.geometry.placement import (
+    COURSE_FRAMES,
+    IDENTITY,
+    place_course,
+    pose_to_mapping,
+)
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
 
@@ -83,7 +94,17 @@ EVALUATOR_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
     SettingSpec('course_topic', '/hrbr_controller/course', 'controller course', read_only=True),
     SettingSpec('plot', False, 'draw score.png beside the bag', read_only=True),
     SettingSpec(
-        'stop_on_complete', True, 'stop recording when the status says complete', read_only=True
+        'stop_on_complete',
+        True,
+        'stop recording when the status says complete (or aborted)',
+        read_only=True,
+    ),
+    SettingSpec(
+        'course_frame',
+        'odom',
+        "where the course lies: as written, or placed at the start (the controller's placement)",
+        choices=COURSE_FRAMES,
+        read_only=True,
     ),
 )
 
@@ -140,6 +161,8 @@ class EvaluatorNode(Node):
         self.odom_topic = self._resolve(str(self.values['odom_topic']))
         self.status_topic = self._resolve(str(self.values['status_topic']))
         self.done_reason = ''
+        self.abort_reason = ''
+        self.placement = IDENTITY
         self._first_odom_ns: int | None = None
         self._subscriptions_by_topic = {
             topic: self.create_subscription(
@@ -184,13 +207,21 @@ class EvaluatorNode(Node):
             if topic == self.odom_topic:
                 self._check_time_limit(deserialize_message(data, msg_type))
             elif topic == self.status_topic:
-                state = json.loads(deserialize_message(data, msg_type).data).get('state')
+                status = json.loads(deserialize_message(data, msg_type).data)
+                state = status.get('state')
+                if state == 'aborted' and not self.abort_reason:
+                    self.abort_reason = str(status.get('reason', 'aborted'))
+                    self.get_logger().warning(f'run aborted: {self.abort_reason}')
                 if (
-                    state == 'complete'
+                    state in ('complete', 'aborted')
                     and not self.done_reason
                     and self.values['stop_on_complete']
                 ):
-                    self.done_reason = 'course complete'
+                    self.done_reason = (
+                        'course complete'
+                        if state == 'complete'
+                        else f'aborted: {self.abort_reason}'
+                    )
 
         return callback
 
@@ -217,20 +248,29 @@ class EvaluatorNode(Node):
             'counts': counts,
             'stop_reason': interrupted or self.done_reason,
             'interrupted': bool(interrupted),
+            'aborted': bool(self.abort_reason),
+            'abort_reason': self.abort_reason,
+            'course_frame': str(self.values['course_frame']),
         }
         try:
-            from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415
+            from hrbr_fuzzy_nav.evaluation.replay import (  # noqa: PLC0415
+                resolve_placement,
+                score_bag,
+            )
 
-            score, _ = score_bag(
+            score, bag = score_bag(
                 self.bag_path,
                 course=self.course,
                 speed_mps=float(self.values['linear_velocity']),
                 odom_topic=self.odom_topic,
                 max_angular_velocity=float(self.values['max_angular_velocity']),
                 far_point_k=float(self.values['far_point_k']),
+                course_frame=str(self.values['course_frame']),
             )
+            self.placement = resolve_placement(bag, self.course, str(self.values['course_frame']))
+            result['placement'] = pose_to_mapping(self.placement)
             result.update(score.to_dict())
-            if interrupted:
+            if interrupted or self.abort_reason:
                 result['completed'] = False
         except HrbrFuzzyNavError as err:
             result['error'] = str(err)
@@ -252,7 +292,8 @@ class EvaluatorNode(Node):
             read_bag(self.bag_path, odom_topic=self.odom_topic),
             label=str(self.values['law']) or 'run',
         )
-        plot_runs(self.course, [run], self.bag_path / 'score.png', title=self.course.name)
+        course = place_course(self.course, self.placement)
+        plot_runs(course, [run], self.bag_path / 'score.png', title=self.course.name)
 
 
 def _json_default(value: object) -> object:
