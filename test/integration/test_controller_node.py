@@ -15,6 +15,7 @@ from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
+from std_srvs.srv import Trigger
 
 from hrbr_fuzzy_nav.resources import config_dir
 
@@ -215,9 +216,15 @@ def test_the_jackal_jazzy_parameter_file_drives_a_namespaced_robot(ros_graph: Ro
     got: list[TwistStamped] = []
     node.create_subscription(TwistStamped, '/j100_0000/cmd_vel', got.append, 100)
     assert ros_graph.spin_until(lambda: odom.get_subscription_count() > 0, timeout_s=20.0)
+    start = node.create_client(Trigger, '/j100_0000/hrbr_controller/start')  # autostart: false
+    assert start.wait_for_service(timeout_sec=10.0)
+    started = start.call_async(Trigger.Request())
+    assert ros_graph.spin_until(started.done, timeout_s=10.0)
+    assert started.result().success
     for k in range(5):
         odom.publish(_odometry(k * 0.02, 0.04 * k, 0.0, 0.0))
         ros_graph.spin_for(0.02)
     assert ros_graph.spin_until(lambda: len(got) >= 5, timeout_s=5.0)
     assert got[-1].header.frame_id == 'base_link'
-    assert got[-1].twist.linear.x == 2.0
+    # the preset ramps the speed over 0.5 m (0.5 s at 2 m/s); the 5th pose is 0.08 s in
+    assert got[-1].twist.linear.x == pytest.approx(2.0 * 0.08 / 0.5, abs=1e-9)
