@@ -172,7 +172,7 @@ def _findings(table: Mapping[str, object]) -> list[str]:
         lines.append(f'- `{row["course"]}`: {parts}.')
     lines.append('')
     c1, c2, c3 = 'course1_figure8', 'course2_c', 'course3_b'
-    f9, roll = 'linear_factor_0.9225', 'rolling_start'
+    f9, roll, ramp = 'linear_factor_0.9225', 'rolling_start', 'speed_ramp_0.5m'
 
     def pc(variant: str, course: str, metric: str) -> str:
         return format_percent(_cell(entries, variant, course, 'pc', metric))
@@ -266,6 +266,20 @@ def _findings(table: Mapping[str, object]) -> list[str]:
                 f'{law("factor_0.9225_rolling", c1, "fz", "rmse_m", 4)} / '
                 f'{law("factor_0.9225_rolling", c1, "fz", "max_error_m", 4)} m (paper 0.1074 / '
                 '0.2561 and 0.0828 / 0.2385).'
+            ),
+            ramp: (
+                'Ramping v and ω up from rest over the first 0.5 m (the speed ramp of the '
+                'Jackal preset, issue 12; the curvature the law asks for is kept) instead of '
+                "commanding 2 m/s at once takes course 1's max error from "
+                f'{law("default", c1, "pp", "max_error_m")} / '
+                f'{law("default", c1, "fz", "max_error_m")} m to '
+                f'{law(ramp, c1, "pp", "max_error_m")} / {law(ramp, c1, "fz", "max_error_m")} m '
+                f'and its RMSE from {law("default", c1, "pp", "rmse_m")} / '
+                f'{law("default", c1, "fz", "rmse_m")} m to {law(ramp, c1, "pp", "rmse_m")} / '
+                f'{law(ramp, c1, "fz", "rmse_m")} m (pure pursuit / fuzzy; RMSE change '
+                f'{pc(ramp, c1, "rmse_m")}), much as the rolling start does: the start from rest '
+                'is where course 1 loses. Courses 2 and 3 hardly change. Off in every other run '
+                "here, so that the paper's setting stays the default."
             ),
         }
         for name, text in notes.items():

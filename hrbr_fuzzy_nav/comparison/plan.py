@@ -68,6 +68,8 @@ class Variant:
             from the first waypoint on (a start at speed instead of from rest); 0 = off.
         vehicle_overrides: (field, value) pairs changed in the dynamic model's config
             (``config/jackal.yaml``); the variant is skipped on the kinematic model.
+        speed_ramp_distance_m: ramp the speed from rest over this distance [m]
+            (:class:`~hrbr_fuzzy_nav.control.ramp.SpeedRamp`, issue 12); 0 = off.
     """
 
     name: str
@@ -78,6 +80,7 @@ class Variant:
     max_angular_velocity: float | None = None
     run_up_m: float = 0.0
     vehicle_overrides: tuple[tuple[str, float], ...] = ()
+    speed_ramp_distance_m: float = 0.0
 
     def apply(self, spec: RunSpec) -> RunSpec:
         """Return ``spec`` with this variant's changes."""
@@ -93,6 +96,7 @@ class Variant:
                 if self.max_angular_velocity is None
                 else self.max_angular_velocity
             ),
+            speed_ramp_distance_m=spec.speed_ramp_distance_m + self.speed_ramp_distance_m,
         )
 
 
@@ -135,6 +139,12 @@ VARIANTS: tuple[Variant, ...] = (
         "both: the text's 0.9225 mapping and a start at speed",
         run_up_m=2.0,
         vehicle_overrides=(('cmd_linear_gain', 0.9225),),
+    ),
+    Variant(
+        'speed_ramp_0.5m',
+        'v and ω ramped from rest over the first 0.5 m (the Jackal preset of issue 12) '
+        'instead of the full speed from the first command',
+        speed_ramp_distance_m=0.5,
     ),
 )
 """The variants ``--variants`` (and ``--docs``) run on every course × law."""
