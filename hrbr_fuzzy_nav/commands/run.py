@@ -196,6 +196,13 @@ def run_command(args: argparse.Namespace) -> int:
     if args.trace is not None:
         check_output_file(args.trace, '--trace')
     start = start_pose_argument(args)
+    for option, value in (
+        ('--speed-ramp-time', args.speed_ramp_time),
+        ('--speed-ramp-distance', args.speed_ramp_distance),
+    ):
+        if not (math.isfinite(value) and value >= 0.0):
+            msg = f'{option}: must be a finite number >= 0 (0 = off), got {value!r}'
+            raise InputError(msg)
     spec = RunSpec.from_args(args).with_field_options(
         course_frame=args.course_frame,
         start_pose=None if start is None else (start.x, start.y, start.yaw),
