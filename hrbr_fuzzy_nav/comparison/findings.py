@@ -277,9 +277,9 @@ def _findings(table: Mapping[str, object]) -> list[str]:
                 f'and its RMSE from {law("default", c1, "pp", "rmse_m")} / '
                 f'{law("default", c1, "fz", "rmse_m")} m to {law(ramp, c1, "pp", "rmse_m")} / '
                 f'{law(ramp, c1, "fz", "rmse_m")} m (pure pursuit / fuzzy; RMSE change '
-                f'{pc(ramp, c1, "rmse_m")}), much as the rolling start does: the start from rest '
-                'is where course 1 loses. Courses 2 and 3 hardly change. Off in every other run '
-                "here, so that the paper's setting stays the default."
+                f'{pc(ramp, c1, "rmse_m")}, paper −22.9 %), much as the rolling start does: '
+                'the start from rest is where course 1 loses. Courses 2 and 3 hardly change. '
+                "Off in every other run here, so that the paper's setting stays the default."
             ),
         }
         for name, text in notes.items():
