@@ -210,6 +210,11 @@ def test_start_stop_dry_run_and_refused_values(ros_graph: RosGraph) -> None:
         ros_graph.spin_for(PERIOD_S)
     assert future.result().success
     field.drive(10)
+
+    def first_zero_after_request() -> bool:
+        return any(t >= asked_s and m.linear.x == 0.0 for t, m in field.commands)
+
+    assert ros_graph.spin_until(first_zero_after_request, timeout_s=5.0)
     zeros = [(t, k) for k, (t, m) in enumerate(field.commands) if t >= asked_s and m.linear.x == 0]
     assert zeros, 'no zero command after ~/stop'
     latency_s = zeros[0][0] - asked_s
@@ -221,7 +226,7 @@ def test_start_stop_dry_run_and_refused_values(ros_graph: RosGraph) -> None:
     assert field.statuses[-1]['reason'] == 'stopped by request'
 
     # dry run: the command it would send on ~/cmd_vel_dry, nothing on cmd_vel
-    assert len(field.dry) >= 20
+    assert ros_graph.spin_until(lambda: len(field.dry) >= 20, timeout_s=5.0), len(field.dry)
     assert any(m.linear.x == 2.0 for m in field.dry)
     assert field.real_from_dry == []
     assert ros_graph.node.count_publishers('/dry/cmd_vel') == 0
