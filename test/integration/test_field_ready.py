@@ -22,7 +22,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from hrbr_fuzzy_nav.cli import main as hrbr_nav
-from hrbr_fuzzy_nav.closed_loop import run_closed_loop
+from hrbr_fuzzy_nav.closed_loop import run_closed_loop, stop_process
 from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
 from hrbr_fuzzy_nav.types import Pose2D
 
@@ -179,13 +179,22 @@ class Field:
 
 def test_start_stop_dry_run_and_refused_values(ros_graph: RosGraph) -> None:
     course = {'law': 'hrbr_fuzzy', 'course': 'line_offset_1m'}
-    ros_graph.start('hrbr_controller', {**course, 'autostart': False}, ready='law ')
-    ros_graph.start(
-        'hrbr_controller',
-        {**course, 'dry_run': True},
-        ready='law ',
-        ros_args=('-r', '__ns:=/dry'),
-    )
+    # The graph keeps one process per executable name: it stops the dry-run controller, the
+    # test stops the other one.
+    controller = ros_graph.start('hrbr_controller', {**course, 'autostart': False}, ready='law ')
+    try:
+        ros_graph.start(
+            'hrbr_controller',
+            {**course, 'dry_run': True},
+            ready='law ',
+            ros_args=('-r', '__ns:=/dry'),
+        )
+        _start_stop_dry_run_and_refused_values(ros_graph)
+    finally:
+        assert stop_process(controller.process) == 0
+
+
+def _start_stop_dry_run_and_refused_values(ros_graph: RosGraph) -> None:
     field = Field(ros_graph)
     assert ros_graph.spin_until(field.ready, timeout_s=20.0), 'controllers not discovered'
 
