@@ -11,7 +11,12 @@ import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
-from hrbr_fuzzy_nav.commands.run import DEFAULT_COURSE, default_delays_text
+from hrbr_fuzzy_nav.commands.run import (
+    DEFAULT_COURSE,
+    add_anchoring_arguments,
+    default_delays_text,
+    start_pose_argument,
+)
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
@@ -96,6 +101,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--json', action='store_true', help='print one JSON object per law, one per line'
     )
     parser.add_argument('--timeout', type=float, default=1800.0, help='wall-clock limit [s]')
+    add_anchoring_arguments(parser)
     parser.set_defaults(handler=closed_loop_command)
 
 
@@ -126,6 +132,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise InputError(msg)
     if args.out is not None:
         check_output_dir(args.out, '--out')
+    start_pose_argument(args)
 
 
 def closed_loop_command(args: argparse.Namespace) -> int:
@@ -155,6 +162,8 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             timeout_s=args.timeout,
             plot=args.plot is not None,
             log=None if args.json else sys.stderr,
+            course_frame=args.course_frame,
+            start_pose=start_pose_argument(args),
         )
         results.append(result)
         if args.json:

@@ -21,6 +21,11 @@ Arrays handed to the one :func:`hrbr_fuzzy_nav.metrics.score` (via :func:`score_
 * commands (``geometry_msgs/msg/Twist`` → log time; ``geometry_msgs/msg/TwistStamped`` → header
   stamp, or log time when every stamp is zero) → :class:`~hrbr_fuzzy_nav.metrics.CommandLog`
   of ``linear.x`` [m/s] and ``angular.z`` [rad/s].
+* the controller's status (``std_msgs/msg/String`` holding JSON, any String topic whose
+  messages parse as such) → :attr:`BagData.placement` (the course's placement with
+  ``course_frame: start_pose``, issue 12) and :attr:`BagData.abort_reason` (a geofence abort).
+  :func:`score_bag` scores against the recorded placement unless told otherwise
+  (:func:`resolve_placement`), so a bag scores the same without being told it again.
 """
 
 from __future__ import annotations
@@ -43,8 +48,15 @@ from rosbags.typesys import Stores, get_typestore
 
 from hrbr_fuzzy_nav.errors import BagError, BagInputError
 from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
+from hrbr_fuzzy_nav.geometry.placement import (
+    IDENTITY,
+    place_course,
+    placement_for_start,
+    pose_from_mapping,
+)
 from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
 from hrbr_fuzzy_nav.params import resolve_speed
+from hrbr_fuzzy_nav.types import Pose2D
 
 if TYPE_CHECKING:
     from collections.abc import Iterator, Mapping, Sequence
@@ -62,6 +74,7 @@ __all__ = [
     'BagData',
     'plot_run',
     'read_bag',
+    'resolve_placement',
     'score_bag',
 ]
 
@@ -167,6 +180,10 @@ class BagData:
         course_topic: the nav_msgs/Path topic of the controller's course, or None.
         course_waypoints: its last message's points, shape (N, 2) [m], or None.
         law: the law named by the controller's status (a topic ending in ``/status``), or None.
+        course_frame: the controller's ``course_frame`` from its last status, or None.
+        placement: the course's placement ``oMc`` from the controller's last status that has
+            one (``course_frame: start_pose``), or None.
+        abort_reason: the reason of a geofence abort (status ``aborted``), or ''.
     """
 
     path: Path
@@ -184,6 +201,9 @@ class BagData:
     course_topic: str | None = None
     course_waypoints: FloatArray | None = None
     law: str | None = None
+    course_frame: str | None = None
+    placement: Pose2D | None = None
+    abort_reason: str = ''
 
     def summary(self) -> dict[str, object]:
         """Return the JSON-ready description of the bag (no arrays)."""
@@ -201,6 +221,9 @@ class BagData:
             'bytes_total': self.bytes_total,
             'warnings': list(self.warnings),
             'course_topic': self.course_topic,
+            'recorded_course_frame': self.course_frame,
+            'aborted': bool(self.abort_reason),
+            'abort_reason': self.abort_reason,
         }
 
 
@@ -256,6 +279,7 @@ def read_bag(
         raise BagInputError(msg) from None
     warnings = [*raw.warnings, *cmd_warnings]
     warnings.extend(odom_warnings)
+    law, course_frame, placement, abort_reason = _controller_status(bag_path, raw)
     commands: CommandLog | None = None
     if cmd is not None:
         commands, command_warnings, cmd_from_log = _decode_commands(
@@ -271,7 +295,7 @@ def read_bag(
         path=bag_path,
         course_topic=course_topic,
         course_waypoints=course_waypoints,
-        law=_decode_law(bag_path, raw.topics, raw.messages),
+        law=law,
         trajectory=trajectory,
         commands=commands,
         odom_topic=odom,
@@ -283,7 +307,73 @@ def read_bag(
         bytes_read=raw.bytes_read,
         bytes_total=raw.bytes_total,
         warnings=tuple(warnings),
+        course_frame=course_frame,
+        placement=placement,
+        abort_reason=abort_reason,
     )
+
+
+def _controller_status(
+    path: Path, raw: _RawBag
+) -> tuple[str | None, str | None, Pose2D | None, str]:
+    """Read the controller's recorded status JSON (std_msgs/String on ``.../status``).
+
+    Returns:
+        The law that drove, the course frame, the last placement and an abort reason.
+    """
+    law: str | None = None
+    course_frame: str | None = None
+    placement: Pose2D | None = None
+    abort_reason = ''
+    for index, (topic, _, data) in enumerate(raw.messages):
+        if raw.topics.get(topic) != STRING_TYPE or not topic.endswith('/status'):
+            continue
+        text = cast('_StringMsg', _deserialize(path, topic, index, data, STRING_TYPE)).data
+        try:
+            status = json.loads(text)
+        except ValueError:
+            continue
+        if not isinstance(status, dict) or 'state' not in status:
+            continue
+        named = status.get('law')
+        if isinstance(named, str) and named:
+            law = named
+        frame = status.get('course_frame')
+        if isinstance(frame, str):
+            course_frame = frame
+        placed = pose_from_mapping(status.get('placement'))
+        if placed is not None:
+            placement = placed
+        if status['state'] == 'aborted' and not abort_reason:
+            abort_reason = str(status.get('reason', 'aborted'))
+    return law, course_frame, placement, abort_reason
+
+
+def resolve_placement(bag: BagData, course: Course, course_frame: str | None = None) -> Pose2D:
+    """Return the placement ``oMc`` of the course to score ``bag`` against.
+
+    Args:
+        bag: what :func:`read_bag` returned.
+        course: the course as written.
+        course_frame: ``odom`` (the course as written), ``start_pose`` (the placement the
+            controller recorded, else the one that puts the course's start on the first
+            odometry sample), or None: the recorded placement if there is one, else ``odom``.
+
+    Raises:
+        BagInputError: an unknown ``course_frame``.
+    """
+    if course_frame is None:
+        return IDENTITY if bag.placement is None else bag.placement
+    if course_frame == 'odom':
+        return IDENTITY
+    if course_frame != 'start_pose':
+        msg = f'course_frame: must be odom or start_pose, got {course_frame!r}'
+        raise BagInputError(msg)
+    if bag.placement is not None:
+        return bag.placement
+    traj = bag.trajectory
+    first = Pose2D(float(traj.x_m[0]), float(traj.y_m[0]), float(traj.yaw_rad[0]))
+    return placement_for_start(course.start, first)
 
 
 def score_bag(
@@ -295,6 +385,7 @@ def score_bag(
     cmd_topic: str | None = None,
     max_angular_velocity: float = 4.0,
     far_point_k: float = 0.95,
+    course_frame: str | None = None,
 ) -> tuple[Score, BagData]:
     """Score a recorded run against a course with the one :func:`hrbr_fuzzy_nav.metrics.score`.
 
@@ -309,6 +400,7 @@ def score_bag(
         max_angular_velocity: the controller's yaw-rate limit [rad/s], for the saturation
             metrics.
         far_point_k: the far-point ratio k of PAPER.md §2, for the reconstructed errors.
+        course_frame: where the course lies (:func:`resolve_placement`); None = as recorded.
 
     Returns:
         The score and the bag description.
@@ -323,6 +415,7 @@ def score_bag(
 
         course = load_course(course)
     bag = read_bag(path, odom_topic=odom_topic, cmd_topic=cmd_topic)
+    course = place_course(course, resolve_placement(bag, course, course_frame))
     result = score(
         bag.trajectory,
         course.waypoints,
@@ -717,26 +810,6 @@ def _decode_course(
         [(p.pose.position.x, p.pose.position.y) for p in decoded.poses], dtype=np.float64
     ).reshape(-1, 2)
     return topic, points
-
-
-def _decode_law(
-    path: Path, topics: Mapping[str, str], messages: Sequence[tuple[str, int, bytes]]
-) -> str | None:
-    """The ``law`` of the last controller status (std_msgs/String JSON on ``.../status``)."""
-    wanted = {
-        t for t, msgtype in topics.items() if msgtype == STRING_TYPE and t.endswith('/status')
-    }
-    for index, (topic, _, data) in enumerate(reversed(messages)):
-        if topic not in wanted:
-            continue
-        text = cast('_StringMsg', _deserialize(path, topic, index, data, STRING_TYPE)).data
-        try:
-            law = json.loads(text).get('law')
-        except (ValueError, AttributeError):
-            continue
-        if isinstance(law, str) and law:
-            return law
-    return None
 
 
 def _deserialize(path: Path, topic: str, index: int, data: bytes, msgtype: str) -> object:
