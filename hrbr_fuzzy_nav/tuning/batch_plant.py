@@ -1,0 +1,384 @@
+"""The kinematic Jackal for N candidates at once: the equations of :mod:`sim_jackal.kinematic`.
+
+:class:`BatchKinematic` steps N vehicles in lock-step, each with its own
+:class:`~sim_jackal.kinematic.KinematicParams` (delay, lags, gains, limits, wheel mode;
+one ``dt_s`` for the batch), and gives the same trajectories
+as N :class:`~sim_jackal.kinematic.KinematicJackal` to rounding error (a test checks 1e-9).
+
+Per control period the one-by-one model integrates K internal steps of ``dt_s`` (boundaries
+t₀ + k·dt, the last one the period's end) and splits the step in which a delayed command is
+released. Here the period is cut into the same pieces for every candidate, one spare piece
+taking the release split (length 0 for the others), and the pieces are integrated as arrays
+of shape (N, K + 1) instead of K + 1 Python steps:
+
+* the lag over piece j: with E_j = e^(−h_j/τ) = 1 + expm1(−h_j/τ) and the target T_j, the gap
+  to the target at the start of the piece is g_j = g₀ Π_{l<j} E_l while the target is
+  constant (a cumulative product), restarted at the piece where the released command acts;
+* the distance (and the heading change) of piece j: T_j h_j − g_j τ expm1(−h_j/τ), as
+  :func:`sim_jackal.kinematic._lag` computes it;
+* the heading at each piece start is a cumulative sum (the same additions in the same order),
+  and the position advances along the arc, Δx = s sinc(Δθ/2) cos(θ + Δθ/2).
+
+The command FIFO is a ring buffer per candidate (one push per period, for all candidates).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from hrbr_fuzzy_nav.errors import ParamError
+from sim_jackal.dynamic.params import JackalParams
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import numpy.typing as npt
+
+    from hrbr_fuzzy_nav.types import FloatArray
+    from sim_jackal.kinematic import KinematicParams
+
+    IntArray = npt.NDArray[np.int64]
+
+__all__ = ['BatchKinematic', 'BatchState', 'period_boundaries']
+
+_TIME_TOL_S = 1e-12
+"""Two times closer than this are the same instant (as in :mod:`sim_jackal.kinematic`)."""
+
+_DRIVE = JackalParams()
+
+
+@dataclass(frozen=True)
+class BatchState:
+    """Poses of the N vehicles (arrays of shape (N,)); yaw wrapped to (−π, π]."""
+
+    t_s: float
+    x_m: FloatArray
+    y_m: FloatArray
+    yaw_rad: FloatArray
+
+
+@dataclass(frozen=True)
+class _LagLayout:
+    """Decay products of one lag over a piece layout (shapes (N, P) unless noted)."""
+
+    new: FloatArray  # 1.0 on the pieces under the new target
+    at_switch: FloatArray  # (N,): Π of the decay factors before the switch piece
+    before: FloatArray  # Π of the factors before each piece (old target; 0 after the switch)
+    after: FloatArray  # Π of the factors since the switch (new target; 0 before it)
+    tau_decay: FloatArray
+    last_factor: FloatArray  # (N,)
+
+
+@dataclass(frozen=True)
+class _PieceLayout:
+    """The pieces of one control period per candidate, and both lags' decay products."""
+
+    h: FloatArray
+    inside: npt.NDArray[np.bool_]
+    speed: _LagLayout
+    turn: _LagLayout
+
+
+def period_boundaries(t_start: float, duration_s: float, dt_s: float) -> list[float]:
+    """Return the internal step ends of one ``step`` call, as ``KinematicJackal.step`` cuts it."""
+    ratio = duration_s / dt_s
+    whole = round(ratio) if abs(ratio - round(ratio)) < 1e-9 else math.floor(ratio)
+    boundaries = [t_start + k * dt_s for k in range(1, whole + 1)]
+    t_end = t_start + duration_s
+    if not boundaries or t_end - boundaries[-1] > _TIME_TOL_S:
+        boundaries.append(t_end)
+    else:
+        boundaries[-1] = t_end
+    return boundaries
+
+
+def _column(params: Sequence[KinematicParams], name: str) -> FloatArray:
+    return np.array([float(getattr(p, name)) for p in params], dtype=np.float64)
+
+
+class BatchKinematic:
+    """N kinematic Jackals stepped together (module doc).
+
+    Args:
+        params: one parameter set per candidate, all with the same ``dt_s`` (the
+            ``use_wheel_saturation`` mode may differ).
+
+    Raises:
+        ParamError: no candidates, or different ``dt_s``.
+    """
+
+    name = 'kinematic'
+
+    def __init__(self, params: Sequence[KinematicParams]) -> None:
+        if not params:
+            msg = 'BatchKinematic: needs at least one parameter set'
+            raise ParamError(msg)
+        if len({p.dt_s for p in params}) != 1:
+            msg = 'BatchKinematic: all candidates need the same dt_s'
+            raise ParamError(msg)
+        self.size = len(params)
+        self.use_wheel_saturation = np.array([p.use_wheel_saturation for p in params])
+        self.dt_s = params[0].dt_s
+        self.delay_s = _column(params, 'delay_s')
+        self.tau_v = _column(params, 'speed_time_constant_s')[:, None]
+        self.tau_w = _column(params, 'turn_time_constant_s')[:, None]
+        self.speed_gain = _column(params, 'speed_gain')
+        self.turn_gain = _column(params, 'turn_gain')
+        self.half_track_m = _column(params, 'effective_half_track_m')
+        self.v_max = _column(params, 'max_linear_vel_mps')
+        self.w_max = _column(params, 'max_angular_vel_radps')
+        self._rows = np.arange(self.size)
+        self._t_s = 0.0
+        self._x = np.zeros(self.size)
+        self._y = np.zeros(self.size)
+        self._yaw = np.zeros(self.size)
+        self._v = np.zeros(self.size)
+        self._w = np.zeros(self.size)
+        self._queue_len = 1
+        self._ring_r = np.zeros((self.size, 1))
+        self._ring_v = np.zeros((self.size, 1))
+        self._ring_w = np.zeros((self.size, 1))
+        self._pushed = 0
+        self._head = np.zeros(self.size, dtype=np.int64)
+        self._active_v = np.zeros(self.size)
+        self._active_w = np.zeros(self.size)
+        self._last_period = -1.0
+        self._layouts: dict[tuple[int, bytes], _PieceLayout] = {}
+
+    def reset(self, *, x_m: float, y_m: float, yaw_rad: float) -> BatchState:
+        """Put every vehicle at rest at the same pose, time 0, with empty delay lines."""
+        self._t_s = 0.0
+        self._x = np.full(self.size, float(x_m))
+        self._y = np.full(self.size, float(y_m))
+        self._yaw = np.full(self.size, float(yaw_rad))
+        self._v = np.zeros(self.size)
+        self._w = np.zeros(self.size)
+        self._pushed = 0
+        self._head = np.zeros(self.size, dtype=np.int64)
+        self._active_v = np.zeros(self.size)
+        self._active_w = np.zeros(self.size)
+        return self.state
+
+    @property
+    def state(self) -> BatchState:
+        """Return the current poses."""
+        from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi  # noqa: PLC0415
+
+        return BatchState(self._t_s, self._x.copy(), self._y.copy(), wrap_to_pi(self._yaw))
+
+    # ------------------------------------------------------------------ the command FIFO
+
+    def _ensure_ring(self, period_s: float) -> None:
+        if period_s == self._last_period:
+            return
+        if period_s < self.dt_s:
+            msg = f'BatchKinematic: the control period {period_s} s must be >= dt_s {self.dt_s} s'
+            raise ParamError(msg)
+        needed = math.ceil(float(np.max(self.delay_s)) / period_s) + 3
+        if needed > self._queue_len:
+            self._queue_len = needed
+            self._ring_r = np.zeros((self.size, needed))
+            self._ring_v = np.zeros((self.size, needed))
+            self._ring_w = np.zeros((self.size, needed))
+            if self._pushed:
+                msg = 'BatchKinematic: the control period changed during a run'
+                raise ParamError(msg)
+        self._last_period = period_s
+
+    def _head_release(self) -> FloatArray:
+        slot = self._head % self._queue_len
+        release = self._ring_r[self._rows, slot]
+        return np.where(self._head < self._pushed, release, np.inf)
+
+    def _pop_until(self, t_s: float) -> None:
+        """Make the newest command released by ``t_s`` active (``CommandDelay.active``)."""
+        while True:
+            due = self._head_release() <= t_s + 1e-12
+            if not due.any():
+                return
+            slot = self._head % self._queue_len
+            self._active_v = np.where(due, self._ring_v[self._rows, slot], self._active_v)
+            self._active_w = np.where(due, self._ring_w[self._rows, slot], self._active_w)
+            self._head = self._head + due
+
+    # ------------------------------------------------------------------ targets and lags
+
+    def _targets(self, linear: FloatArray, angular: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Lag targets (v*, ω*) of delayed commands (``KinematicJackal._integrate``)."""
+        v_t = np.minimum(self.v_max, np.maximum(-self.v_max, self.speed_gain * linear))
+        w_t = np.minimum(self.w_max, np.maximum(-self.w_max, self.turn_gain * angular))
+        if not self.use_wheel_saturation.any():
+            return v_t, w_t
+        v_c = np.minimum(self.v_max, np.maximum(-self.v_max, linear))
+        w_c = np.minimum(self.w_max, np.maximum(-self.w_max, angular))
+        g = _DRIVE.cmd_linear_gain
+        c = _DRIVE.cmd_angular_gain_m
+        limit = _DRIVE.wheel_speed_limit_mps
+        left = np.minimum(limit, np.maximum(-limit, g * v_c - c * w_c))
+        right = np.minimum(limit, np.maximum(-limit, g * v_c + c * w_c))
+        wheel = self.use_wheel_saturation
+        return (
+            np.where(wheel, self.speed_gain * 0.5 * (left + right), v_t),
+            np.where(wheel, (right - left) / (2.0 * self.half_track_m), w_t),
+        )
+
+    @staticmethod
+    def _lag_layout(h: FloatArray, switch: IntArray, tau: FloatArray) -> _LagLayout:
+        """Precompute what a lag needs of a piece layout (see :meth:`_lag`)."""
+        pieces = np.arange(h.shape[1])[None, :]
+        new = pieces >= switch
+        with np.errstate(divide='ignore', invalid='ignore'):
+            ratio = np.where(h > 0.0, -h / tau, 0.0)
+        decay_minus_one = np.expm1(ratio)
+        factor = 1.0 + decay_minus_one
+        ones = np.ones((h.shape[0], 1))
+        prod_first = np.cumprod(np.concatenate([ones, np.where(new, 1.0, factor)], axis=1), axis=1)
+        prod_second = np.cumprod(
+            np.concatenate([ones, np.where(new, factor, 1.0)], axis=1), axis=1
+        )
+        taken = np.minimum(switch, h.shape[1])
+        return _LagLayout(
+            new=new.astype(np.float64),
+            at_switch=np.take_along_axis(prod_first, taken, axis=1)[:, 0],
+            before=np.where(new, 0.0, prod_first[:, :-1]),
+            after=np.where(new, prod_second[:, :-1], 0.0),
+            tau_decay=tau * decay_minus_one,
+            last_factor=factor[:, -1],
+        )
+
+    @staticmethod
+    def _lag(
+        value: FloatArray,
+        target_old: FloatArray,
+        target_new: FloatArray,
+        h: FloatArray,
+        layout: _LagLayout,
+    ) -> tuple[FloatArray, FloatArray]:
+        """Advance a first-order lag over the pieces; return (end value, per-piece integrals).
+
+        Args:
+            value: start value, shape (N,).
+            target_old: target before the switch, shape (N,).
+            target_new: target from the switch piece on, shape (N,).
+            h: piece lengths, shape (N, P) (0 for a spare piece).
+            layout: the layout's precomputed decay products.
+
+        Returns:
+            The value after the last piece, shape (N,), and ∫ value dt per piece, (N, P)
+            (0 for an empty piece: h and expm1(0) are 0 there).
+        """
+        target = target_old[:, None] + (target_new - target_old)[:, None] * layout.new
+        gap0 = value - target_old
+        gap_new = target_old + gap0 * layout.at_switch - target_new
+        gap = gap0[:, None] * layout.before + gap_new[:, None] * layout.after
+        integral = target * h - gap * layout.tau_decay
+        end_value = target[:, -1] + gap[:, -1] * layout.last_factor
+        return end_value, integral
+
+    def _layout(self, bounds: FloatArray, release: FloatArray) -> _PieceLayout:
+        """Cut the period into pieces for every candidate (module doc), cached by release phase.
+
+        The release of each candidate falls at the same offset into every period (its delay
+        modulo the period), so after the first periods the layout comes from the cache; the
+        offsets are compared to 1e-10 s.
+        """
+        t_start = float(bounds[0])
+        t_end = float(bounds[-1])
+        inside = release < t_end - _TIME_TOL_S
+        offset = np.where(inside, release - t_start, -1.0)
+        key = (bounds.size, np.round(offset * 1e10).astype(np.int64).tobytes())
+        cached = self._layouts.get(key)
+        if cached is not None:
+            return cached
+        pieces = bounds.size  # K sub-intervals + 1 spare piece
+        k_steps = pieces - 1
+        index = np.searchsorted(bounds, np.where(inside, release, t_end))
+        index = np.clip(index, 1, k_steps)
+        lo = bounds[index - 1]
+        hi = bounds[index]
+        at_lo = release <= lo + _TIME_TOL_S
+        at_hi = release >= hi - _TIME_TOL_S
+        split = inside & ~at_lo & ~at_hi
+        # s: the sub-interval holding the split (K: none); switch: first piece on the new cmd.
+        s = np.where(split, index - 1, k_steps)
+        switch = np.where(
+            split, index, np.where(inside & at_lo, index - 1, np.where(inside, index, pieces + 1))
+        )
+        j = np.arange(pieces)[None, :]
+        s_col = s[:, None]
+        r_col = np.where(split, release, t_end)[:, None]
+        padded = np.concatenate([bounds, bounds[-1:]])
+        start = np.where(j <= s_col, padded[j], np.where(j == s_col + 1, r_col, padded[j - 1]))
+        end = np.where(j < s_col, padded[j + 1], np.where(j == s_col, r_col, padded[j]))
+        h = np.where(split[:, None] | (j < k_steps), end - start, 0.0)
+        switch_col = switch[:, None]
+        layout = _PieceLayout(
+            h=h,
+            inside=inside,
+            speed=self._lag_layout(h, switch_col, self.tau_v),
+            turn=self._lag_layout(h, switch_col, self.tau_w),
+        )
+        if len(self._layouts) > 64:
+            self._layouts.clear()
+        self._layouts[key] = layout
+        return layout
+
+    # ------------------------------------------------------------------ stepping
+
+    def step(
+        self, linear_vel_cmd: FloatArray, angular_vel_cmd: FloatArray, duration_s: float
+    ) -> BatchState:
+        """Give each vehicle its command now and advance ``duration_s`` of simulated time.
+
+        Args:
+            linear_vel_cmd: commanded forward speeds, shape (N,) [m/s].
+            angular_vel_cmd: commanded yaw rates, shape (N,) [rad/s].
+            duration_s: the control period [s], ≥ ``dt_s``.
+
+        Returns:
+            The poses at the end of the period.
+        """
+        self._ensure_ring(duration_s)
+        t_start = self._t_s
+        slot = self._pushed % self._queue_len
+        self._ring_r[:, slot] = t_start + self.delay_s
+        self._ring_v[:, slot] = linear_vel_cmd
+        self._ring_w[:, slot] = angular_vel_cmd
+        self._pushed += 1
+        self._pop_until(t_start)
+        bounds = np.array([t_start, *period_boundaries(t_start, duration_s, self.dt_s)])
+        release = self._head_release()
+        head_slot = self._head % self._queue_len
+        new_v = self._ring_v[self._rows, head_slot]
+        new_w = self._ring_w[self._rows, head_slot]
+        layout = self._layout(bounds, release)
+        old_tv, old_tw = self._targets(self._active_v, self._active_w)
+        new_tv, new_tw = self._targets(new_v, new_w)
+        v_end, distance = self._lag(self._v, old_tv, new_tv, layout.h, layout.speed)
+        w_end, dyaw = self._lag(self._w, old_tw, new_tw, layout.h, layout.turn)
+        half = 0.5 * dyaw
+        with np.errstate(divide='ignore', invalid='ignore'):
+            sinc = np.where(np.abs(half) < 1e-4, 1.0 - half * half / 6.0, np.sin(half) / half)
+        chord = distance * sinc
+        yaw_start = np.cumsum(np.concatenate([self._yaw[:, None], dyaw], axis=1), axis=1)
+        heading = yaw_start[:, :-1] + half
+        self._x = np.cumsum(
+            np.concatenate([self._x[:, None], chord * np.cos(heading)], axis=1), axis=1
+        )[:, -1]
+        self._y = np.cumsum(
+            np.concatenate([self._y[:, None], chord * np.sin(heading)], axis=1), axis=1
+        )[:, -1]
+        self._yaw = yaw_start[:, -1]
+        self._v = v_end
+        self._w = w_end
+        # The released command is active after this period if it acted inside it.
+        acted = layout.inside
+        self._active_v = np.where(acted, new_v, self._active_v)
+        self._active_w = np.where(acted, new_w, self._active_w)
+        self._head = self._head + acted
+        self._t_s = float(bounds[-1])
+        return self.state

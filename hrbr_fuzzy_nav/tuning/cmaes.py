@@ -1,0 +1,325 @@
+"""Seeded CMA-ES over a law's parameter vector (``cma``), locally or on a Dask cluster.
+
+The loop is ask/tell: each generation's population is decoded to candidates (:mod:`.vector`),
+every candidate is driven on every training course under every plant variant
+(:mod:`.objective`), and the mean cost goes back to CMA-ES. ``budget`` counts closed-loop
+course runs: the reference runs of the nominal controller (one per course and variant) and
+``popsize × courses × variants`` per generation; the loop stops before a generation would
+exceed it. The same seed gives the same result bit for bit: ``cma`` draws from its own seeded
+generator, the runs are deterministic, and with ``--dask`` each course's batch is the same
+batch as in the local run, only computed elsewhere.
+
+``cma`` treats a seed of 0 as "draw a random seed", so the seed given here is passed on as
+``seed + 1``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import time
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from hrbr_fuzzy_nav.errors import ParamError
+from hrbr_fuzzy_nav.tuning.objective import (
+    CostWeights,
+    LawCandidate,
+    PlantVariant,
+    RunMetrics,
+    evaluate_dynamic,
+    evaluate_kinematic,
+    run_costs,
+)
+from hrbr_fuzzy_nav.tuning.vector import FisVector, LookaheadVector
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
+    from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
+    from hrbr_fuzzy_nav.geometry.course import Course
+    from hrbr_fuzzy_nav.types import FloatArray
+    from sim_jackal.dynamic.params import JackalParams
+    from sim_jackal.kinematic import KinematicParams
+
+__all__ = ['Generation', 'TuneProblem', 'TuneResult', 'tune']
+
+
+@dataclass(frozen=True)
+class TuneProblem:
+    """What to tune, on what, and how hard.
+
+    Attributes:
+        law: ``hrbr_fuzzy`` or ``pure_pursuit``.
+        courses: the training courses.
+        model: ``kinematic`` or ``dynamic``.
+        kinematic: the kinematic preset (model ``kinematic``).
+        dynamic: the dynamic preset (model ``dynamic``).
+        variants: the plant variants every candidate is evaluated on.
+        system: the nominal fuzzy system (``hrbr_fuzzy``).
+        far_point_k: the nominal far-point factor.
+        tune_far_point: tune k too (``hrbr_fuzzy``).
+        lookahead_distance: the nominal lookahead (``pure_pursuit``) [m].
+        weights: the cost weights.
+        budget: closed-loop course runs allowed.
+        seed: the seed (≥ 0).
+        popsize: CMA-ES population size; cma's default 4 + 3 ln(d) if None.
+        sigma0: CMA-ES initial step size in the [−1, 1] box.
+    """
+
+    law: str
+    courses: tuple[Course, ...]
+    model: str = 'kinematic'
+    kinematic: KinematicParams | None = None
+    dynamic: JackalParams | None = None
+    variants: tuple[PlantVariant, ...] = ()
+    system: FuzzySystem | None = None
+    far_point_k: float = 0.95
+    tune_far_point: bool = False
+    lookahead_distance: float = 0.5
+    weights: CostWeights = field(default_factory=CostWeights)
+    budget: int = 2000
+    seed: int = 0
+    popsize: int | None = None
+    sigma0: float = 0.3
+
+
+@dataclass(frozen=True)
+class Generation:
+    """One CMA-ES generation: runs used so far, the best cost so far, the population's costs."""
+
+    runs: int
+    best_cost: float
+    median_cost: float
+    min_cost: float
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """The outcome of :func:`tune`.
+
+    Attributes:
+        x_best: the best vector evaluated.
+        cost_best: its cost (the nominal controller's is ``cost_nominal``).
+        cost_nominal: the cost of the nominal vector (x = 0) on the same runs.
+        names: the coordinates' names.
+        history: one entry per generation.
+        runs: closed-loop course runs used.
+        wall_time_s: wall-clock time [s].
+        system: the tuned fuzzy system (``hrbr_fuzzy``), else None.
+        far_point_k: the tuned (or nominal) k.
+        lookahead_distance: the tuned (or nominal) lookahead [m].
+    """
+
+    x_best: FloatArray
+    cost_best: float
+    cost_nominal: float
+    names: tuple[str, ...]
+    history: tuple[Generation, ...]
+    runs: int
+    wall_time_s: float
+    system: FuzzySystem | None
+    far_point_k: float
+    lookahead_distance: float
+
+
+def _local_map(
+    function: Callable[..., RunMetrics], tasks: list[tuple[object, ...]]
+) -> list[RunMetrics]:
+    return [function(*task) for task in tasks]
+
+
+def dask_mapper(
+    address: object,
+) -> Callable[[Callable[..., RunMetrics], list[tuple[object, ...]]], list[RunMetrics]]:
+    """Return a mapper that runs each task (one course's batch) on a Dask cluster.
+
+    Args:
+        address: a scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
+    """
+    from distributed import Client  # noqa: PLC0415 - optional dependency
+
+    client = address if isinstance(address, Client) else Client(address)
+
+    def mapper(
+        function: Callable[..., RunMetrics], tasks: list[tuple[object, ...]]
+    ) -> list[RunMetrics]:
+        futures = [client.submit(function, *task, pure=False) for task in tasks]
+        results: list[RunMetrics] = client.gather(futures)
+        return results
+
+    return mapper
+
+
+class _Evaluator:
+    """Turns vectors into candidates and candidates into costs (module doc)."""
+
+    def __init__(
+        self,
+        problem: TuneProblem,
+        mapper: Callable[[Callable[..., RunMetrics], list[tuple[object, ...]]], list[RunMetrics]],
+    ) -> None:
+        self.problem = problem
+        self.mapper = mapper
+        if problem.law == 'hrbr_fuzzy':
+            if problem.system is None:
+                msg = 'tune: hrbr_fuzzy needs a fuzzy system'
+                raise ParamError(msg)
+            self.space: FisVector | LookaheadVector = FisVector(
+                problem.system,
+                far_point_k=problem.far_point_k,
+                tune_far_point=problem.tune_far_point,
+            )
+        elif problem.law == 'pure_pursuit':
+            self.space = LookaheadVector(problem.lookahead_distance)
+        else:
+            msg = f'law must be hrbr_fuzzy or pure_pursuit, got {problem.law!r}'
+            raise ParamError(msg)
+        if problem.model == 'kinematic':
+            if problem.kinematic is None:
+                msg = 'tune: the kinematic model needs a kinematic preset'
+                raise ParamError(msg)
+            base_k = problem.kinematic
+            self.plants: list[object] = [v.kinematic(base_k) for v in problem.variants]
+        elif problem.model == 'dynamic':
+            if problem.dynamic is None:
+                msg = 'tune: the dynamic model needs a dynamic preset'
+                raise ParamError(msg)
+            base_d = problem.dynamic
+            self.plants = [v.dynamic(base_d) for v in problem.variants]
+        else:
+            msg = f'model must be kinematic or dynamic, got {problem.model!r}'
+            raise ParamError(msg)
+        self.runs = 0
+        self.reference: list[RunMetrics] = []
+
+    def candidate(self, x: FloatArray) -> LawCandidate:
+        space = self.space
+        if isinstance(space, FisVector):
+            return LawCandidate(system=space.decode(x), far_point_k=space.far_point(x))
+        return LawCandidate(lookahead_distance=space.decode(x), far_point_k=self.problem.far_point_k)
+
+    def metrics(self, candidates: Sequence[LawCandidate]) -> list[RunMetrics]:
+        problem = self.problem
+        tasks: list[tuple[object, ...]]
+        if problem.model == 'kinematic':
+            tasks = [
+                (course, problem.law, list(candidates), self.plants, problem.weights.abort_error_m)
+                for course in problem.courses
+            ]
+            results = self.mapper(evaluate_kinematic, tasks)
+        else:
+            tasks = [
+                (course, problem.law, list(candidates), self.plants) for course in problem.courses
+            ]
+            results = self.mapper(evaluate_dynamic, tasks)
+        self.runs += len(candidates) * len(problem.courses) * len(self.plants)
+        return results
+
+    def costs(self, vectors: Sequence[FloatArray]) -> FloatArray:
+        candidates = [self.candidate(np.asarray(x)) for x in vectors]
+        per_course = self.metrics(candidates)
+        total = np.zeros(len(candidates))
+        for metrics, reference in zip(per_course, self.reference, strict=True):
+            ref = RunMetrics(
+                rmse_m=reference.rmse_m[0][None, :],
+                max_error_m=reference.max_error_m[0][None, :],
+                cct_s=reference.cct_s[0][None, :],
+                completed=reference.completed[0][None, :],
+            )
+            total += np.mean(run_costs(metrics, ref, self.problem.weights), axis=1)
+        result: FloatArray = total / len(per_course)
+        return result
+
+
+def tune(
+    problem: TuneProblem,
+    *,
+    mapper: Callable[[Callable[..., RunMetrics], list[tuple[object, ...]]], list[RunMetrics]]
+    | None = None,
+    on_generation: Callable[[Generation], None] | None = None,
+) -> TuneResult:
+    """Minimise the objective of :mod:`.objective` with seeded CMA-ES (module doc).
+
+    Args:
+        problem: the problem.
+        mapper: runs the per-course tasks (local by default; :func:`dask_mapper`).
+        on_generation: called after each generation (progress output).
+
+    Raises:
+        ParamError: a bad law, model, budget or seed, or a budget too small for one generation.
+    """
+    import cma  # noqa: PLC0415 - heavy import
+
+    if problem.seed < 0:
+        msg = f'seed must be >= 0, got {problem.seed!r}'
+        raise ParamError(msg)
+    if not problem.courses:
+        msg = 'tune: needs at least one training course'
+        raise ParamError(msg)
+    start = time.perf_counter()
+    evaluator = _Evaluator(problem, mapper if mapper is not None else _local_map)
+    space = evaluator.space
+    x0 = space.nominal()
+    evaluator.reference = evaluator.metrics([evaluator.candidate(x0)])
+    options = {
+        'bounds': [-1.0, 1.0],
+        'seed': problem.seed + 1,
+        'verbose': -9,
+        'CMA_diagonal': False,
+    }
+    if problem.popsize is not None:
+        options['popsize'] = problem.popsize
+    es = cma.CMAEvolutionStrategy(x0.tolist(), problem.sigma0, options)
+    per_candidate = len(problem.courses) * len(evaluator.plants)
+    runs_per_generation = es.popsize * per_candidate
+    if evaluator.runs + runs_per_generation > problem.budget:
+        msg = (
+            f'--budget {problem.budget}: too small for one generation '
+            f'({evaluator.runs} reference runs + {runs_per_generation} per generation)'
+        )
+        raise ParamError(msg)
+    # The nominal vector's cost, from the reference runs themselves (J of x = 0).
+    reference_costs = np.zeros(1)
+    for reference in evaluator.reference:
+        ref = RunMetrics(
+            rmse_m=reference.rmse_m[0][None, :],
+            max_error_m=reference.max_error_m[0][None, :],
+            cct_s=reference.cct_s[0][None, :],
+            completed=reference.completed[0][None, :],
+        )
+        reference_costs += np.mean(run_costs(reference, ref, problem.weights), axis=1)
+    nominal_cost = float(reference_costs[0]) / len(evaluator.reference)
+    best_x = x0.copy()
+    best_cost = nominal_cost
+    history: list[Generation] = []
+    while evaluator.runs + runs_per_generation <= problem.budget and not es.stop():
+        vectors = [np.asarray(x, dtype=np.float64) for x in es.ask()]
+        costs = evaluator.costs(vectors)
+        es.tell(vectors, costs.tolist())
+        winner = int(np.argmin(costs))
+        if costs[winner] < best_cost:
+            best_cost = float(costs[winner])
+            best_x = vectors[winner].copy()
+        generation = Generation(
+            runs=evaluator.runs,
+            best_cost=best_cost,
+            median_cost=float(np.median(costs)),
+            min_cost=float(np.min(costs)),
+        )
+        history.append(generation)
+        if on_generation is not None:
+            on_generation(generation)
+    best = evaluator.candidate(best_x)
+    return TuneResult(
+        x_best=best_x,
+        cost_best=best_cost,
+        cost_nominal=nominal_cost,
+        names=tuple(space.names),
+        history=tuple(history),
+        runs=evaluator.runs,
+        wall_time_s=time.perf_counter() - start,
+        system=best.system,
+        far_point_k=best.far_point_k,
+        lookahead_distance=best.lookahead_distance,
+    )
