@@ -15,26 +15,28 @@ batch as in the local run, only computed elsewhere.
 
 from __future__ import annotations
 
+from concurrent.futures import Executor
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 import time
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hrbr_fuzzy_nav.errors import ParamError
+from hrbr_fuzzy_nav.errors import InputError, ParamError
 from hrbr_fuzzy_nav.tuning.objective import (
     CostWeights,
+    EvalTask,
     LawCandidate,
     PlantVariant,
     RunMetrics,
-    evaluate_dynamic,
-    evaluate_kinematic,
+    evaluate_task,
     run_costs,
 )
 from hrbr_fuzzy_nav.tuning.vector import FisVector, LookaheadVector
 
 if TYPE_CHECKING:
-    from collections.abc import Callable, Sequence
+    from collections.abc import Callable, Iterator, Sequence
 
     from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
     from hrbr_fuzzy_nav.geometry.course import Course
@@ -42,7 +44,7 @@ if TYPE_CHECKING:
     from sim_jackal.dynamic.params import JackalParams
     from sim_jackal.kinematic import KinematicParams
 
-__all__ = ['Generation', 'TuneProblem', 'TuneResult', 'tune']
+__all__ = ['Generation', 'TuneProblem', 'TuneResult', 'dask_executor', 'tune']
 
 
 @dataclass(frozen=True)
@@ -123,32 +125,36 @@ class TuneResult:
     lookahead_distance: float
 
 
-def _local_map(
-    function: Callable[..., RunMetrics], tasks: list[tuple[object, ...]]
-) -> list[RunMetrics]:
-    return [function(*task) for task in tasks]
+@contextmanager
+def dask_executor(address: str) -> Iterator[Executor]:
+    """Yield a ``concurrent.futures`` executor on the Dask scheduler at ``address``.
 
+    Needs the optional ``cluster`` extra (the ``distributed`` package); the client is closed
+    on exit.
 
-def dask_mapper(
-    address: object,
-) -> Callable[[Callable[..., RunMetrics], list[tuple[object, ...]]], list[RunMetrics]]:
-    """Return a mapper that runs each task (one course's batch) on a Dask cluster.
-
-    Args:
-        address: a scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
+    Raises:
+        InputError: ``distributed`` is missing or the scheduler cannot be reached.
     """
-    from distributed import Client  # noqa: PLC0415 - optional dependency
+    import importlib  # noqa: PLC0415
 
-    client = address if isinstance(address, Client) else Client(address)
-
-    def mapper(
-        function: Callable[..., RunMetrics], tasks: list[tuple[object, ...]]
-    ) -> list[RunMetrics]:
-        futures = [client.submit(function, *task, pure=False) for task in tasks]
-        results: list[RunMetrics] = client.gather(futures)
-        return results
-
-    return mapper
+    try:
+        distributed = importlib.import_module('distributed')
+    except ImportError:
+        msg = '--dask: needs the optional "cluster" extra (the distributed package)'
+        raise InputError(msg) from None
+    try:
+        client: object = distributed.Client(address, timeout=10)
+    except (OSError, TimeoutError) as err:
+        msg = f'--dask {address}: cannot connect to the scheduler: {err}'
+        raise InputError(msg) from None
+    try:
+        executor = client.get_executor(pure=False)  # type: ignore[attr-defined]
+        if not isinstance(executor, Executor):  # pragma: no cover - distributed's contract
+            msg = f'--dask {address}: the client gave no concurrent.futures executor'
+            raise InputError(msg)
+        yield executor
+    finally:
+        client.close()  # type: ignore[attr-defined]
 
 
 class _Evaluator:
@@ -157,10 +163,10 @@ class _Evaluator:
     def __init__(
         self,
         problem: TuneProblem,
-        mapper: Callable[[Callable[..., RunMetrics], list[tuple[object, ...]]], list[RunMetrics]],
+        executor: Executor | None,
     ) -> None:
         self.problem = problem
-        self.mapper = mapper
+        self.executor = executor
         if problem.law == 'hrbr_fuzzy':
             if problem.system is None:
                 msg = 'tune: hrbr_fuzzy needs a fuzzy system'
@@ -180,13 +186,15 @@ class _Evaluator:
                 msg = 'tune: the kinematic model needs a kinematic preset'
                 raise ParamError(msg)
             base_k = problem.kinematic
-            self.plants: list[object] = [v.kinematic(base_k) for v in problem.variants]
+            self.plants: tuple[KinematicParams, ...] | tuple[JackalParams, ...] = tuple(
+                v.kinematic(base_k) for v in problem.variants
+            )
         elif problem.model == 'dynamic':
             if problem.dynamic is None:
                 msg = 'tune: the dynamic model needs a dynamic preset'
                 raise ParamError(msg)
             base_d = problem.dynamic
-            self.plants = [v.dynamic(base_d) for v in problem.variants]
+            self.plants = tuple(v.dynamic(base_d) for v in problem.variants)
         else:
             msg = f'model must be kinematic or dynamic, got {problem.model!r}'
             raise ParamError(msg)
@@ -197,22 +205,27 @@ class _Evaluator:
         space = self.space
         if isinstance(space, FisVector):
             return LawCandidate(system=space.decode(x), far_point_k=space.far_point(x))
-        return LawCandidate(lookahead_distance=space.decode(x), far_point_k=self.problem.far_point_k)
+        return LawCandidate(
+            lookahead_distance=space.decode(x), far_point_k=self.problem.far_point_k
+        )
 
     def metrics(self, candidates: Sequence[LawCandidate]) -> list[RunMetrics]:
         problem = self.problem
-        tasks: list[tuple[object, ...]]
-        if problem.model == 'kinematic':
-            tasks = [
-                (course, problem.law, list(candidates), self.plants, problem.weights.abort_error_m)
-                for course in problem.courses
-            ]
-            results = self.mapper(evaluate_kinematic, tasks)
+        tasks = [
+            EvalTask(
+                model=problem.model,
+                course=course,
+                law=problem.law,
+                candidates=tuple(candidates),
+                plants=self.plants,
+                abort_error_m=problem.weights.abort_error_m,
+            )
+            for course in problem.courses
+        ]
+        if self.executor is None:
+            results = [evaluate_task(task) for task in tasks]
         else:
-            tasks = [
-                (course, problem.law, list(candidates), self.plants) for course in problem.courses
-            ]
-            results = self.mapper(evaluate_dynamic, tasks)
+            results = list(self.executor.map(evaluate_task, tasks))
         self.runs += len(candidates) * len(problem.courses) * len(self.plants)
         return results
 
@@ -235,15 +248,14 @@ class _Evaluator:
 def tune(
     problem: TuneProblem,
     *,
-    mapper: Callable[[Callable[..., RunMetrics], list[tuple[object, ...]]], list[RunMetrics]]
-    | None = None,
+    executor: Executor | None = None,
     on_generation: Callable[[Generation], None] | None = None,
 ) -> TuneResult:
     """Minimise the objective of :mod:`.objective` with seeded CMA-ES (module doc).
 
     Args:
         problem: the problem.
-        mapper: runs the per-course tasks (local by default; :func:`dask_mapper`).
+        executor: runs the per-course batches (in this process if None; :func:`dask_executor`).
         on_generation: called after each generation (progress output).
 
     Raises:
@@ -258,7 +270,7 @@ def tune(
         msg = 'tune: needs at least one training course'
         raise ParamError(msg)
     start = time.perf_counter()
-    evaluator = _Evaluator(problem, mapper if mapper is not None else _local_map)
+    evaluator = _Evaluator(problem, executor)
     space = evaluator.space
     x0 = space.nominal()
     evaluator.reference = evaluator.metrics([evaluator.candidate(x0)])

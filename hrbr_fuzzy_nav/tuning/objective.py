@@ -44,11 +44,13 @@ if TYPE_CHECKING:
 
 __all__ = [
     'CostWeights',
+    'EvalTask',
     'LawCandidate',
     'PlantVariant',
     'RunMetrics',
     'evaluate_dynamic',
     'evaluate_kinematic',
+    'evaluate_task',
     'plant_variants',
     'run_costs',
 ]
@@ -123,7 +125,7 @@ def plant_variants(
     early = PlantVariant('early-fast', -delay_spread_s, 1.0 + speed_spread)
     if count == 1:
         return (nominal,)
-    if count == 2:  # noqa: PLR2004 - the documented variant sets
+    if count == 2:
         return (late, early)
     return (nominal, late, early)
 
@@ -178,7 +180,9 @@ def evaluate_kinematic(
         course,
         law=law,
         plants=[p for _, p in rows],
-        systems=[c.system for c, _ in rows if c.system is not None] if law == 'hrbr_fuzzy' else None,
+        systems=[c.system for c, _ in rows if c.system is not None]
+        if law == 'hrbr_fuzzy'
+        else None,
         far_point_k=[c.far_point_k for c, _ in rows],
         lookahead_distance=[c.lookahead_distance for c, _ in rows],
         abort_error_m=abort_error_m,
@@ -241,6 +245,31 @@ def evaluate_dynamic(
             rmse[i, j], max_error[i, j], cct[i, j] = s.rmse_m, s.max_error_m, s.cct_s
             completed[i, j] = s.completed
     return RunMetrics(rmse_m=rmse, max_error_m=max_error, cct_s=cct, completed=completed)
+
+
+@dataclass(frozen=True)
+class EvalTask:
+    """One course's batch: every candidate under every plant variant (picklable for Dask)."""
+
+    model: str
+    course: Course
+    law: str
+    candidates: tuple[LawCandidate, ...]
+    plants: tuple[KinematicParams, ...] | tuple[JackalParams, ...]
+    abort_error_m: float | None = None
+
+
+def evaluate_task(task: EvalTask) -> RunMetrics:
+    """Run one :class:`EvalTask` (kinematic: one batch; dynamic: one run at a time)."""
+    if task.model == 'kinematic':
+        return evaluate_kinematic(
+            task.course,
+            task.law,
+            task.candidates,
+            task.plants,  # type: ignore[arg-type]
+            task.abort_error_m,
+        )
+    return evaluate_dynamic(task.course, task.law, task.candidates, task.plants)  # type: ignore[arg-type]
 
 
 def mean_cost(costs: FloatArray) -> FloatArray:

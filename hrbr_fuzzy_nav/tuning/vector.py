@@ -34,6 +34,7 @@ lookahead distance, L_d = L⁰_d · 4^x (x in [−1, 1]: L⁰/4 … 4 L⁰).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+import itertools
 import math
 from typing import TYPE_CHECKING
 
@@ -118,7 +119,7 @@ class _Chain:
 
 
 def _find(values: Sequence[float], target: float) -> float:
-    scale = max(1.0, max(abs(v) for v in values))
+    scale = max(1.0, *(abs(v) for v in values))
     for value in values:
         if abs(value - target) <= _MERGE_TOL * scale:
             return value
@@ -128,7 +129,7 @@ def _find(values: Sequence[float], target: float) -> float:
 
 def _distinct(values: Sequence[float]) -> tuple[float, ...]:
     ordered = sorted(values)
-    scale = max(1.0, max(abs(v) for v in ordered))
+    scale = max(1.0, *(abs(v) for v in ordered))
     kept: list[float] = []
     for value in ordered:
         if not kept or value - kept[-1] > _MERGE_TOL * scale:
@@ -156,7 +157,7 @@ def _mirrored(terms: Sequence[MembershipFunction], scale: float) -> bool:
     return True
 
 
-def _chain(  # noqa: PLR0913 - the pieces of one variable's description
+def _chain(
     variable: FuzzyVariable,
     index: int,
     *,
@@ -165,7 +166,7 @@ def _chain(  # noqa: PLR0913 - the pieces of one variable's description
     use_symmetry: bool,
     inner_minimum: float,
 ) -> _Chain:
-    scale = max(1.0, max(abs(b) for b in breakpoints))
+    scale = max(1.0, *(abs(b) for b in breakpoints))
     symmetric = use_symmetry and _mirrored(variable.terms, scale)
     lo_range, hi_range = variable.range
     if is_output:
@@ -179,11 +180,15 @@ def _chain(  # noqa: PLR0913 - the pieces of one variable's description
         candidates = [i for i in candidates if breakpoints[i] > _MERGE_TOL * scale]
     free = tuple(candidates)
     if not free:
-        return _Chain(variable.name, is_output, index, breakpoints, (), symmetric, 0, 1, (0, 0), (1, 1), 1, 1)
+        return _Chain(
+            variable.name, is_output, index, breakpoints, (), symmetric, 0, 1, (0, 0), (1, 1), 1, 1
+        )
     values = [breakpoints[i] for i in free]
     extent = values[-1] - (low_anchor if symmetric else values[0])
     extent = extent if extent > 0.0 else max(abs(values[-1]), 1.0)
-    upper = min(high_anchor, values[-1] + extent) if high_anchor - values[-1] > extent else high_anchor
+    upper = (
+        min(high_anchor, values[-1] + extent) if high_anchor - values[-1] > extent else high_anchor
+    )
     lower = low_anchor
     if not symmetric and values[0] - low_anchor > extent:
         lower = values[0] - extent
@@ -197,7 +202,7 @@ def _chain(  # noqa: PLR0913 - the pieces of one variable's description
             minimum[0] = inner_minimum  # the zero term sits at 0, the first peak beside it
     if np.any(gaps < minimum - 1e-12):
         msg = (
-            f'variable {variable.name!r}: nominal output peaks are closer than the terms\' '
+            f"variable {variable.name!r}: nominal output peaks are closer than the terms' "
             f'half-width {inner_minimum:g}; three terms would overlap'
         )
         raise FisError(msg)
@@ -273,7 +278,7 @@ class FisVector:
             )
         output = system.outputs[0]
         peaks = [_peak(term) for term in output.terms]
-        if any(b <= a for a, b in zip(peaks, peaks[1:], strict=False)):
+        if any(b <= a for a, b in itertools.pairwise(peaks)):
             msg = f'output {output.name!r}: the term peaks must increase from left to right'
             raise FisError(msg)
         half_width = max(
@@ -404,4 +409,4 @@ class LookaheadVector:
     def decode(self, x: npt.ArrayLike) -> float:
         """Return L_d [m] for the vector ``x`` (clipped to the box)."""
         value = float(np.clip(np.asarray(x, dtype=np.float64).reshape(-1)[0], -1.0, 1.0))
-        return self.lookahead_distance * 4.0**value
+        return float(self.lookahead_distance * 4.0**value)

@@ -1,0 +1,126 @@
+"""The batch runner equals N one-by-one runs of ``runner.run_course`` (issue 11: within 1e-9)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hrbr_fuzzy_nav.control.fuzzy import FuzzySystem, load_shipped_controller
+from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw
+from hrbr_fuzzy_nav.geometry.course import load_course
+from hrbr_fuzzy_nav.geometry.random_courses import random_course
+from hrbr_fuzzy_nav.params import LawParams
+from hrbr_fuzzy_nav.runner import run_course
+from hrbr_fuzzy_nav.tuning.batch import run_batch
+from hrbr_fuzzy_nav.tuning.batch_plant import BatchKinematic
+from hrbr_fuzzy_nav.tuning.vector import FisVector
+from sim_jackal.kinematic import KinematicJackal, KinematicParams
+
+TOL = 1e-9
+
+PLANTS = (
+    KinematicParams(
+        use_wheel_saturation=False,
+        speed_gain=0.76,
+        delay_s=0.079,
+        speed_time_constant_s=0.1,
+        turn_time_constant_s=0.1,
+    ),
+    KinematicParams(),  # the wheel mode with the default lags and the 75 ms delay
+    KinematicParams(delay_s=0.0772, speed_time_constant_s=0.1154, effective_half_track_m=0.25),
+    KinematicParams(use_wheel_saturation=False, delay_s=0.0, speed_time_constant_s=0.0),
+)
+
+
+def _fuzzy_candidates() -> list[tuple[FuzzySystem, float]]:
+    space = FisVector(load_shipped_controller(), tune_far_point=True)
+    rng = np.random.default_rng(7)
+    out: list[tuple[FuzzySystem, float]] = [(space.decode(space.nominal()), 0.95)]
+    for _ in range(3):
+        x = rng.uniform(-0.6, 0.6, space.dimension)
+        out.append((space.decode(x), space.far_point(x)))
+    return out
+
+
+@pytest.mark.parametrize('course_name', ['line_offset_1m', 'step_3m', 'course1_figure8', 'rand'])
+@pytest.mark.parametrize('law', ['hrbr_fuzzy', 'pure_pursuit'])
+def test_batch_equals_one_by_one_runs(law: str, course_name: str) -> None:
+    course = random_course(3, legs=3) if course_name == 'rand' else load_course(course_name)
+    systems: list[FuzzySystem] = []
+    if law == 'hrbr_fuzzy':
+        fuzzy = _fuzzy_candidates()
+        systems = [s for s, _ in fuzzy]
+        ks = [k for _, k in fuzzy]
+        lookaheads = [0.5] * len(fuzzy)
+    else:
+        ks = [0.95, 0.9, 0.95, 0.8]
+        lookaheads = [0.5, 0.3, 1.2, 2.5]
+    plants = [PLANTS[i % len(PLANTS)] for i in range(len(ks))]
+    batch = run_batch(
+        course,
+        law=law,
+        plants=plants,
+        systems=systems or None,
+        far_point_k=ks,
+        lookahead_distance=lookaheads,
+        record=True,
+    )
+    for i, plant in enumerate(plants):
+        params = LawParams(far_point_k=ks[i], lookahead_distance=lookaheads[i])
+        tracker = (
+            HrbrFuzzyLaw(params, fis=systems[i]) if law == 'hrbr_fuzzy' else PurePursuitLaw(params)
+        )
+        one = run_course(
+            course,
+            tracker,
+            KinematicJackal(params=plant),
+            speed_mps=course.speed_mps,
+            max_angular_velocity=4.0,
+            far_point_k=ks[i],
+        )
+        steps = one.trace.shape[0]
+        assert batch.n_scored[i] == one.score.n_scored == steps
+        for column, values in (
+            ('x_m', batch.x_m),
+            ('y_m', batch.y_m),
+            ('yaw_rad', batch.yaw_rad),
+            ('omega_cmd', batch.angular_vel),
+            ('dist_err_line', batch.dist_err_line),
+        ):
+            np.testing.assert_allclose(values[i, :steps], one.column(column), rtol=0, atol=TOL)
+        assert batch.completed[i] == one.score.completed
+        assert batch.rmse_m[i] == pytest.approx(one.score.rmse_m, abs=TOL)
+        assert batch.max_error_m[i] == pytest.approx(one.score.max_error_m, abs=TOL)
+        assert batch.cct_s[i] == pytest.approx(one.score.cct_s, abs=TOL)
+        assert batch.completion_time_s[i] == pytest.approx(one.score.completion_time_s, abs=TOL)
+
+
+def test_batch_kinematic_follows_the_one_by_one_model_under_random_commands() -> None:
+    rng = np.random.default_rng(1)
+    plants = [*PLANTS, KinematicParams(delay_s=0.0123, turn_time_constant_s=0.0)]
+    batch = BatchKinematic(plants)
+    batch.reset(x_m=1.0, y_m=-2.0, yaw_rad=3.0)
+    singles = [KinematicJackal(params=p) for p in plants]
+    for single in singles:
+        single.reset(x_m=1.0, y_m=-2.0, yaw_rad=3.0)
+    for _ in range(300):
+        v = rng.uniform(-1.0, 2.5, len(plants))
+        w = rng.uniform(-5.0, 5.0, len(plants))
+        state = batch.step(v, w, 0.02)
+        for i, single in enumerate(singles):
+            one = single.step(float(v[i]), float(w[i]), 0.02)
+            assert state.x_m[i] == pytest.approx(one.x_m, abs=TOL)
+            assert state.y_m[i] == pytest.approx(one.y_m, abs=TOL)
+            assert state.yaw_rad[i] == pytest.approx(one.yaw_rad, abs=TOL)
+
+
+def test_abort_stops_a_run_that_leaves_the_course() -> None:
+    course = load_course('course1_figure8')
+    good = KinematicParams(use_wheel_saturation=False)
+    bad = KinematicParams(use_wheel_saturation=False, turn_gain=0.05)  # barely turns
+    result = run_batch(course, law='hrbr_fuzzy', plants=[good, bad], abort_error_m=1.5)
+    assert result.completed.tolist() == [True, False]
+    assert result.aborted.tolist() == [False, True]
+    # The aborted run was stopped where it first left the course by more than 1.5 m.
+    assert 1.5 < result.max_error_m[1] < 1.6
+    assert result.n_scored[1] < result.n_scored[0]
