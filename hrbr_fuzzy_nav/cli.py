@@ -29,6 +29,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     'sim',
     'compare',
     'bench',
+    'tune',
 )
 """Modules of :mod:`hrbr_fuzzy_nav.commands`, in the order their commands are listed."""
 

@@ -110,11 +110,11 @@ class _Chain:
         """Return nominal breakpoint → new value for every breakpoint of the variable."""
         values = dict(zip(self.breakpoints, self.breakpoints, strict=True))
         new = self.positions(x)
+        last = len(self.breakpoints) - 1
         for position, b_index in zip(new, self.free, strict=True):
-            nominal = self.breakpoints[b_index]
-            values[nominal] = float(position)
-            if self.symmetric:
-                values[_find(self.breakpoints, -nominal)] = -float(position)
+            values[self.breakpoints[b_index]] = float(position)
+            if self.symmetric:  # sorted and mirrored: index i mirrors index last - i
+                values[self.breakpoints[last - b_index]] = -float(position)
         return values
 
 
@@ -146,8 +146,13 @@ def _peak(term: MembershipFunction) -> float:
     raise FisError(msg)
 
 
+_SYMMETRY_TOL = 1e-3
+"""A variable counts as mirror symmetric when its corners match their mirror images to this
+fraction of its scale (the shipped output's peaks differ by 4e-4 rad/s: 7.07 vs 7.0704)."""
+
+
 def _mirrored(terms: Sequence[MembershipFunction], scale: float) -> bool:
-    tol = 1e-6 * scale
+    tol = _SYMMETRY_TOL * scale
     for term, other in zip(terms, reversed(terms), strict=True):
         if term.kind != other.kind:
             return False
@@ -167,7 +172,11 @@ def _chain(
     inner_minimum: float,
 ) -> _Chain:
     scale = max(1.0, *(abs(b) for b in breakpoints))
-    symmetric = use_symmetry and _mirrored(variable.terms, scale)
+    symmetric = (
+        use_symmetry
+        and _mirrored(variable.terms, scale)
+        and len(breakpoints) == len(_distinct([-b for b in breakpoints]))
+    )
     lo_range, hi_range = variable.range
     if is_output:
         low_anchor, high_anchor = lo_range, hi_range
@@ -179,11 +188,17 @@ def _chain(
         low_anchor = 0.0
         candidates = [i for i in candidates if breakpoints[i] > _MERGE_TOL * scale]
     free = tuple(candidates)
+    last = len(breakpoints) - 1
+    # With symmetry the nominal free points are the mean of each breakpoint and its mirror.
+    nominal_points = [
+        0.5 * (breakpoints[i] - breakpoints[last - i]) if symmetric else breakpoints[i]
+        for i in free
+    ]
     if not free:
         return _Chain(
             variable.name, is_output, index, breakpoints, (), symmetric, 0, 1, (0, 0), (1, 1), 1, 1
         )
-    values = [breakpoints[i] for i in free]
+    values = nominal_points
     extent = values[-1] - (low_anchor if symmetric else values[0])
     extent = extent if extent > 0.0 else max(abs(values[-1]), 1.0)
     upper = (
@@ -356,7 +371,7 @@ class FisVector:
             offset += chain.size
             values = chain.mapping(part)
             if chain.is_output:
-                outputs[0] = _move_peaks(outputs[0], values)
+                outputs[0] = _move_peaks(outputs[0], values, symmetric=chain.symmetric)
             else:
                 variable = inputs[chain.index]
                 terms = tuple(
@@ -367,12 +382,24 @@ class FisVector:
         return replace(self.system, inputs=tuple(inputs), outputs=tuple(outputs))
 
 
-def _move_peaks(variable: FuzzyVariable, values: dict[float, float]) -> FuzzyVariable:
+def _move_peaks(
+    variable: FuzzyVariable, values: dict[float, float], *, symmetric: bool
+) -> FuzzyVariable:
+    """Move each output term to its new peak, keeping its shape around the peak.
+
+    With symmetry the shapes are symmetrised too (term k mirrors term n − 1 − k).
+    """
+    old = variable.terms
+    offsets = [[p - _peak(t) for t in (term,) for p in t.params] for term in old]
+    if symmetric:
+        offsets = [
+            [0.5 * (a - b) for a, b in zip(own, reversed(mirror), strict=True)]
+            for own, mirror in zip(offsets, reversed(offsets), strict=True)
+        ]
     terms = []
-    for term in variable.terms:
-        peak = _peak(term)
-        new_peak = values[_find(list(values), peak)]
-        terms.append(replace(term, params=tuple(new_peak + (p - peak) for p in term.params)))
+    for term, offset in zip(old, offsets, strict=True):
+        new_peak = values[_find(list(values), _peak(term))]
+        terms.append(replace(term, params=tuple(new_peak + d for d in offset)))
     return replace(variable, terms=tuple(terms))
 
 

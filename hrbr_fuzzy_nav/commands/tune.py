@@ -1,0 +1,255 @@
+"""``hrbr-nav tune``: CMA-ES tuning of a law on calibrated presets, with a before/after report.
+
+See :mod:`hrbr_fuzzy_nav.tuning` (issue 11). Courses are shipped names, YAML paths or
+``random:SEED`` (a seeded random smooth course, :mod:`hrbr_fuzzy_nav.geometry.random_courses`).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+import shlex
+import sys
+from typing import TYPE_CHECKING
+
+from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.params import LAW_NAMES
+
+if TYPE_CHECKING:
+    from hrbr_fuzzy_nav.geometry.course import Course
+    from sim_jackal.dynamic.params import JackalParams
+    from sim_jackal.kinematic import KinematicParams
+
+__all__ = ['load_course_spec', 'load_presets', 'register']
+
+DEFAULT_HOLDOUT = ('course2_c', 'course3_b', 'random:1', 'random:2', 'random:3')
+"""Hold-out courses of the report: the paper's evaluation courses and random smooth ones."""
+
+
+def load_course_spec(spec: str) -> Course:
+    """Load a course from a shipped name, a YAML path or ``random:SEED``.
+
+    Raises:
+        InputError: a bad ``random:`` seed (course files raise their own CourseError).
+    """
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+
+    if spec.startswith('random:'):
+        from hrbr_fuzzy_nav.geometry.random_courses import random_course  # noqa: PLC0415
+
+        text = spec.removeprefix('random:')
+        if not text.isdigit():
+            msg = f'{spec}: --courses: random:SEED needs a seed >= 0, got {text!r}'
+            raise InputError(msg)
+        return random_course(int(text))
+    return load_course(spec)
+
+
+def load_presets(
+    vehicle_config: Path | None, dynamic_config: Path | None
+) -> tuple[KinematicParams, JackalParams]:
+    """Return the kinematic and dynamic presets (the shipped configs when not given)."""
+    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415
+    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
+    from sim_jackal.vehicles import default_config_path, make_vehicle  # noqa: PLC0415
+
+    vehicle = make_vehicle('kinematic', config_path=vehicle_config)
+    if not isinstance(vehicle, KinematicJackal):  # pragma: no cover - make_vehicle's contract
+        msg = 'kinematic model expected'
+        raise InputError(msg)
+    dynamic_path = dynamic_config if dynamic_config is not None else default_config_path('dynamic')
+    return vehicle.params, load_jackal_params(dynamic_path)
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``tune`` to the ``hrbr-nav`` parser."""
+    parser = subparsers.add_parser(
+        'tune',
+        help='tune a law (fuzzy MFs or pure pursuit lookahead) with CMA-ES',
+        description=(
+            'Tune the HRBR fuzzy membership functions (or the pure pursuit lookahead) with '
+            'seeded CMA-ES on training courses, robust to the plant (several delay / speed '
+            'variants around the preset), and report before/after on training and hold-out '
+            'courses on the kinematic and the dynamic preset.'
+        ),
+    )
+    parser.add_argument('--courses', nargs='+', required=True, help='training courses')
+    parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='law to tune')
+    parser.add_argument(
+        '--model', choices=('kinematic', 'dynamic'), default='kinematic', help='tuning model'
+    )
+    parser.add_argument(
+        '--vehicle-config',
+        type=Path,
+        default=None,
+        help='kinematic preset YAML for tuning and the report (default: config/kinematic.yaml)',
+    )
+    parser.add_argument(
+        '--dynamic-config',
+        type=Path,
+        default=None,
+        help='dynamic preset YAML (tuning with --model dynamic, and the report; default '
+        'config/jackal.yaml)',
+    )
+    parser.add_argument('--budget', type=int, default=2000, help='closed-loop course runs')
+    parser.add_argument('--seed', type=int, default=0, help='seed (>= 0)')
+    parser.add_argument('-o', '--output', type=Path, required=True, help='OUT.fis or OUT.yaml')
+    parser.add_argument('--report', type=Path, default=None, help='report folder')
+    parser.add_argument('--dask', default=None, help='Dask scheduler address')
+    parser.add_argument(
+        '--fis', type=Path, default=None, help='starting .fis (default: the shipped one)'
+    )
+    parser.add_argument(
+        '--variants', type=int, choices=(1, 2, 3), default=2, help='plant variants (default 2)'
+    )
+    parser.add_argument(
+        '--delay-spread', type=float, default=0.015, help='variant delay offset [s]'
+    )
+    parser.add_argument(
+        '--speed-spread', type=float, default=0.05, help='variant speed factor offset [1]'
+    )
+    parser.add_argument('--popsize', type=int, default=None, help='CMA-ES population size')
+    parser.add_argument('--sigma0', type=float, default=0.2, help='CMA-ES initial step (box ±1)')
+    parser.add_argument('--tune-far-point', action='store_true', help='tune the far-point k too')
+    parser.add_argument(
+        '--holdout',
+        nargs='*',
+        default=list(DEFAULT_HOLDOUT),
+        help='hold-out courses of the report (default: course2_c course3_b random:1..3)',
+    )
+    parser.add_argument(
+        '--no-dynamic-report', action='store_true', help='skip the dynamic rows of the report'
+    )
+    parser.add_argument('--overwrite', action='store_true', help='replace an existing OUT file')
+    parser.set_defaults(handler=tune_command)
+
+
+def _check(args: argparse.Namespace) -> None:
+    suffix = args.output.suffix.lower()
+    wanted = '.fis' if args.law == 'hrbr_fuzzy' else '.yaml'
+    if suffix != wanted:
+        msg = f'{args.output}: -o: {args.law} writes a {wanted} file, got {suffix or "no suffix"}'
+        raise InputError(msg)
+    if args.output.exists() and not args.overwrite:
+        msg = f'{args.output}: -o: exists (use --overwrite to replace it)'
+        raise InputError(msg)
+    check_output_file(args.output, '-o', make_parents=True)
+    if args.report is not None:
+        check_output_dir(args.report, '--report')
+    if args.budget < 1:
+        msg = f'--budget: must be >= 1, got {args.budget}'
+        raise InputError(msg)
+    if args.seed < 0:
+        msg = f'--seed: must be >= 0, got {args.seed}'
+        raise InputError(msg)
+    if not 0.0 < args.sigma0 <= 1.0:
+        msg = f'--sigma0: must be in (0, 1], got {args.sigma0}'
+        raise InputError(msg)
+
+
+def tune_command(args: argparse.Namespace) -> int:
+    """Run ``hrbr-nav tune``."""
+    _check(args)
+    from contextlib import nullcontext  # noqa: PLC0415
+
+    from hrbr_fuzzy_nav.control.fuzzy import (  # noqa: PLC0415
+        load_shipped_controller,
+        read_fis,
+        write_fis,
+    )
+    from hrbr_fuzzy_nav.errors import ParamError  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, dask_executor, tune  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.objective import plant_variants  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415
+        LawSetting,
+        evaluate_before_after,
+        write_report,
+    )
+
+    courses = tuple(load_course_spec(c) for c in args.courses)
+    holdout = tuple(load_course_spec(c) for c in args.holdout)
+    kinematic, dynamic = load_presets(args.vehicle_config, args.dynamic_config)
+    system = read_fis(args.fis) if args.fis is not None else load_shipped_controller()
+    try:
+        problem = TuneProblem(
+            law=args.law,
+            courses=courses,
+            model=args.model,
+            kinematic=kinematic,
+            dynamic=dynamic,
+            variants=plant_variants(
+                args.variants, delay_spread_s=args.delay_spread, speed_spread=args.speed_spread
+            ),
+            system=system if args.law == 'hrbr_fuzzy' else None,
+            tune_far_point=args.tune_far_point,
+            budget=args.budget,
+            seed=args.seed,
+            popsize=args.popsize,
+            sigma0=args.sigma0,
+        )
+        context = dask_executor(args.dask) if args.dask is not None else nullcontext(None)
+        with context as executor:
+            result = tune(
+                problem,
+                executor=executor,
+                on_generation=lambda g: print(
+                    f'runs {g.runs:5d}  best {g.best_cost:.4f}  median {g.median_cost:.4f}',
+                    file=sys.stderr,
+                ),
+            )
+    except ParamError as err:
+        raise InputError(str(err)) from None
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    if args.law == 'hrbr_fuzzy':
+        assert result.system is not None  # noqa: S101 - the fuzzy law gives a system
+        write_fis(result.system, args.output, overwrite=True)
+    else:
+        args.output.write_text(
+            f'# hrbr-nav tune: pure pursuit lookahead tuned with CMA-ES\n'
+            f'# command: {shlex.join(sys.argv)}\n'
+            f'lookahead_distance: {result.lookahead_distance:.6f}\n',
+            encoding='utf-8',
+        )
+    print(
+        f'tuned {args.law}: cost {result.cost_nominal:.4f} -> {result.cost_best:.4f} in '
+        f'{result.runs} runs, {result.wall_time_s:.1f} s; wrote {args.output}'
+    )
+    if args.report is not None:
+        before = LawSetting(system=system if args.law == 'hrbr_fuzzy' else None)
+        after = LawSetting(
+            system=result.system,
+            far_point_k=result.far_point_k,
+            lookahead_distance=result.lookahead_distance,
+        )
+        rows = evaluate_before_after(
+            args.law,
+            before,
+            after,
+            [(c, 'training') for c in courses] + [(c, 'hold-out') for c in holdout],
+            kinematic=kinematic,
+            dynamic=None if args.no_dynamic_report else dynamic,
+        )
+        write_report(
+            args.report,
+            law=args.law,
+            result=result,
+            rows=rows,
+            before=system if args.law == 'hrbr_fuzzy' else None,
+            command=shlex.join(['hrbr-nav', *sys.argv[1:]]),
+            settings={
+                'training courses': ' '.join(args.courses),
+                'hold-out courses': ' '.join(args.holdout),
+                'model': args.model,
+                'kinematic preset': str(args.vehicle_config or 'config/kinematic.yaml'),
+                'dynamic preset': str(args.dynamic_config or 'config/jackal.yaml'),
+                'plant variants': ', '.join(
+                    f'{v.label} (delay {v.delay_offset_s:+.3f} s, speed ×{v.speed_factor:.3f})'
+                    for v in problem.variants
+                ),
+                'seed': args.seed,
+                'budget': args.budget,
+            },
+        )
+        print(f'report: {args.report / "report.md"}')
+    return 0

@@ -1,0 +1,121 @@
+"""CMA-ES tuning: seeded and reproducible bit for bit, the same on a Dask cluster, the CLI."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hrbr_fuzzy_nav.cli import main
+from hrbr_fuzzy_nav.control.fuzzy import format_fis, load_shipped_controller, read_fis
+from hrbr_fuzzy_nav.geometry.course import load_course
+from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, tune
+from hrbr_fuzzy_nav.tuning.objective import plant_variants
+from sim_jackal.kinematic import KinematicParams
+
+PROVISIONAL = Path(__file__).parents[3] / 'data' / 'tuning' / 'kinematic_provisional.yaml'
+PRESET = KinematicParams(use_wheel_saturation=False, speed_gain=0.76, delay_s=0.079)
+
+
+def _problem(law: str, seed: int, budget: int = 60) -> TuneProblem:
+    return TuneProblem(
+        law=law,
+        courses=(load_course('step_3m'), load_course('line_offset_1m')),
+        kinematic=PRESET,
+        variants=plant_variants(2),
+        system=load_shipped_controller(),
+        budget=budget,
+        seed=seed,
+        popsize=6,
+    )
+
+
+def test_the_same_seed_gives_the_same_result_bit_for_bit() -> None:
+    first = tune(_problem('hrbr_fuzzy', seed=4))
+    second = tune(_problem('hrbr_fuzzy', seed=4))
+    other = tune(_problem('hrbr_fuzzy', seed=5))
+    assert first.x_best.tobytes() == second.x_best.tobytes()
+    assert [g.best_cost for g in first.history] == [g.best_cost for g in second.history]
+    assert first.system is not None
+    assert second.system is not None
+    assert format_fis(first.system) == format_fis(second.system)
+    assert other.x_best.tobytes() != first.x_best.tobytes()
+    # The budget counts runs: 4 reference runs + 6 × 2 courses × 2 variants per generation.
+    assert first.runs == 4 + 2 * 24
+    assert first.cost_best <= first.cost_nominal
+
+
+def test_pure_pursuit_tunes_its_lookahead() -> None:
+    result = tune(_problem('pure_pursuit', seed=1, budget=100))
+    assert result.system is None
+    assert 0.125 <= result.lookahead_distance <= 2.0
+    assert result.cost_best <= result.cost_nominal
+
+
+def test_a_dask_cluster_gives_the_local_result() -> None:
+    distributed = pytest.importorskip('distributed')
+    local = tune(_problem('hrbr_fuzzy', seed=2))
+    with (
+        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        remote = tune(_problem('hrbr_fuzzy', seed=2), executor=client.get_executor(pure=False))
+    assert remote.x_best.tobytes() == local.x_best.tobytes()
+    assert remote.cost_best == local.cost_best
+
+
+def test_the_tune_command_writes_a_fis_that_fis_eval_loads(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / 'tuned.fis'
+    report = tmp_path / 'report'
+    code = main(
+        [
+            'tune',
+            '--courses', 'step_3m',
+            '--law', 'hrbr_fuzzy',
+            '--vehicle-config', str(PROVISIONAL),
+            '--budget', '30',
+            '--popsize', '4',
+            '--seed', '3',
+            '-o', str(out),
+            '--report', str(report),
+            '--holdout', 'random:1',
+            '--no-dynamic-report',
+        ]
+    )  # fmt: skip
+    assert code == 0
+    system = read_fis(out)
+    assert len(system.rules) == 40
+    for name in ('report.md', 'report.json', 'convergence.png', 'membership.png'):
+        assert (report / name).is_file(), name
+    text = (report / 'report.md').read_text(encoding='utf-8')
+    assert '| kinematic | hold-out | random_1 |' in text
+    rows = tmp_path / 'in.csv'
+    rows.write_text('0.1,0.2,0.3,0.1,2\n', encoding='utf-8')
+    capsys.readouterr()
+    assert main(['fis', 'eval', str(out), str(rows)]) == 0
+    assert np.isfinite(float(capsys.readouterr().out.split()[-1]))
+
+
+@pytest.mark.parametrize(
+    ('argv', 'needle'),
+    [
+        (['--law', 'hrbr_fuzzy', '-o', 'x.yaml'], '-o: hrbr_fuzzy writes a .fis file'),
+        (['--law', 'pure_pursuit', '-o', 'x.fis'], '-o: pure_pursuit writes a .yaml file'),
+        (['-o', 'x.fis', '--budget', '0'], '--budget: must be >= 1'),
+        (['-o', 'x.fis', '--budget', '5'], 'too small for one generation'),
+        (['-o', 'x.fis', '--seed', '-1'], '--seed: must be >= 0'),
+    ],
+)
+def test_bad_tune_input_exits_2_with_one_line(
+    argv: list[str], needle: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = [a if not a.startswith('x.') else str(tmp_path / a) for a in argv]
+    code = main(['tune', '--courses', 'step_3m', *argv])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert needle in err
+    assert err.startswith('error: ')
+    assert len(err.strip().splitlines()) == 1
