@@ -25,7 +25,7 @@ from hrbr_fuzzy_nav.commands.outputs import check_output_file
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
-    from collections.abc import Mapping, Sequence
+    from collections.abc import Callable, Mapping, Sequence
 
 __all__ = ['PLAN', 'machine_info', 'register', 'render_report', 'run_script']
 
@@ -40,6 +40,11 @@ PLAN: tuple[tuple[str, tuple[str, ...], tuple[str, ...]], ...] = (
     ('sim_rtf', (), ('--sim-seconds', '2', '--repeats', '1')),
     ('loop_latency', ('--phase', '5', '--duration', '60'), ('--phase', '2', '--duration', '3')),
     ('node_memory', (), ('--time-limit', '2')),
+    (
+        'batch_runs',
+        ('--course', 'course3_b', '--runs', '4', '--dynamic-runs', '2', '--repeats', '2'),
+        ('--course', 'line_offset_1m', '--runs', '2', '--dynamic-runs', '2'),
+    ),
 )
 """(script, arguments of the full run, arguments of ``--quick``)."""
 
@@ -394,6 +399,44 @@ def _section_memory(r: Mapping[str, object]) -> list[str]:
     return [*lines, '']
 
 
+def _section_batch(r: Mapping[str, object], targets: list[str]) -> list[str]:
+    target = _dict(r.get('target'))
+    targets.append(
+        f'| batched course runs (N = {target.get("batch_size")}, kinematic, fuzzy) vs one by '
+        f'one | ≥ ×{_f(target.get("batched_ratio_at_least"), 0)} | '
+        f'×{_f(target.get("measured"), 1)} | {_ok(target.get("met"))} |'
+    )
+    lines = [
+        '## Closed-loop course runs per second (`bench/batch_runs.py`)',
+        '',
+        f'Course `{r.get("course")}`; baseline: one-by-one `runner.run_course` on the kinematic '
+        'model in the same run; batched: `tuning.batch.run_batch` with N candidates in '
+        f'lock-step (different membership functions / lookaheads). Load average '
+        f'{r.get("load_average")}.',
+        '',
+        '| law | one by one runs/s | batched N: runs/s (ratio) |',
+        '|---|---|---|',
+    ]
+    laws = _dict(r.get('laws'))
+    for law, entry in laws.items():
+        e = _dict(entry)
+        rates = _dict(e.get('batched_runs_per_s'))
+        ratios = _dict(e.get('ratio_to_one_by_one'))
+        cells = ', '.join(
+            f'N={n}: {_f(rate, 1)} (×{_f(ratios.get(n), 1)})' for n, rate in rates.items()
+        )
+        lines.append(f'| {law} | {_f(e.get("one_by_one_runs_per_s"), 2)} | {cells} |')
+    dyn = _dict(r.get('dynamic'))
+    lines += [
+        '',
+        f'Dynamic model, one by one: {_f(dyn.get("one_by_one_runs_per_s"), 3)} runs/s in one '
+        f'process, {_f(dyn.get("pool_runs_per_s"), 3)} runs/s in a pool of '
+        f'{dyn.get("workers")} processes.',
+        '',
+    ]
+    return lines
+
+
 def render_report(
     results: Mapping[str, Mapping[str, object]], machine: Mapping[str, object], *, quick: bool
 ) -> str:
@@ -419,13 +462,14 @@ def render_report(
         '',
     ]
     targets: list[str] = []
-    sections = {
+    sections: dict[str, Callable[[Mapping[str, object]], list[str]]] = {
         'fuzzy_eval': lambda r: _section_fuzzy_eval(r, targets),
         'fuzzy_compare': _section_fuzzy_compare,
         'pure_pursuit_step': _section_step,
         'sim_rtf': lambda r: _section_sim(r, targets),
         'loop_latency': lambda r: _section_latency(r, targets),
         'node_memory': _section_memory,
+        'batch_runs': lambda r: _section_batch(r, targets),
     }
     body: list[str] = []
     for name, result in results.items():

@@ -138,3 +138,18 @@ def test_node_memory_keys() -> None:
     )
     assert result['baseline']['vm_hwm_kib'] > 0
     assert {'hrbr_controller', 'hrbr_evaluator', 'jackal_sim_kinematic'} <= set(result['nodes'])
+
+
+def test_batch_runs_keys() -> None:
+    result = _load('batch_runs').measure_batch_runs(
+        course='step_3m', one_by_one_runs=1, dynamic_runs=1, workers=1, sizes=(1, 2)
+    )
+    assert result['benchmark'] == 'batch_runs'
+    laws = result['laws']
+    assert isinstance(laws, dict)
+    assert set(laws) == {'hrbr_fuzzy', 'pure_pursuit'}
+    assert set(laws['hrbr_fuzzy']['batched_runs_per_s']) == {'1', '2'}
+    target = result['target']
+    assert isinstance(target, dict)
+    assert target['batch_size'] == 2
+    assert 'batch_runs' in render_report({'batch_runs': result}, {}, quick=True)

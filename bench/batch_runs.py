@@ -1,0 +1,191 @@
+"""Closed-loop course runs per second: one by one vs the lock-step batch (issue 11 §2).
+
+In the same run, on the same course, with the fuzzy law (per-candidate membership functions)
+and pure pursuit (per-candidate lookahead):
+
+* one by one: ``runner.run_course`` on the kinematic model, the baseline;
+* batched: ``tuning.batch.run_batch`` with N = 1, 16, 64 candidates on the kinematic model;
+* the dynamic (Pinocchio) model one by one, in this process and in a process pool of
+  ``--workers`` processes.
+
+Target: batched (N = 64) ≥ 10× the one-by-one throughput on the kinematic model, fuzzy law.
+
+Usage: ``.venv/bin/python bench/batch_runs.py [--course course3_b] [--repeats 2] [--json]``
+"""
+
+from __future__ import annotations
+
+import argparse
+from concurrent.futures import ProcessPoolExecutor
+import json
+import multiprocessing
+import os
+import time
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from hrbr_fuzzy_nav.control.fuzzy import FuzzySystem
+
+TARGET_RATIO = 10.0
+BATCH_SIZES = (1, 16, 64)
+
+
+def _systems(count: int) -> list[FuzzySystem]:
+    from hrbr_fuzzy_nav.control.fuzzy import load_shipped_controller  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.vector import FisVector  # noqa: PLC0415
+
+    space = FisVector(load_shipped_controller())
+    rng = np.random.default_rng(0)
+    return [space.decode(rng.uniform(-0.2, 0.2, space.dimension)) for _ in range(count)]
+
+
+def _one_by_one(course_name: str, law: str, runs: int, model: str) -> float:
+    """Return runs per second of ``runs`` sequential ``run_course`` calls."""
+    from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.params import LawParams  # noqa: PLC0415
+    from hrbr_fuzzy_nav.runner import run_course  # noqa: PLC0415
+    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
+
+    course = load_course(course_name)
+    systems = _systems(runs)
+    start = time.perf_counter()
+    for k in range(runs):
+        params = LawParams(lookahead_distance=0.4 + 0.05 * k)
+        tracker = (
+            HrbrFuzzyLaw(params, fis=systems[k]) if law == 'hrbr_fuzzy' else PurePursuitLaw(params)
+        )
+        run_course(
+            course,
+            tracker,
+            make_vehicle(model),
+            speed_mps=course.speed_mps,
+            max_angular_velocity=4.0,
+            far_point_k=0.95,
+        )
+    return runs / (time.perf_counter() - start)
+
+
+def _batched(course_name: str, law: str, size: int) -> float:
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.batch import run_batch  # noqa: PLC0415
+    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
+
+    course = load_course(course_name)
+    plant = make_vehicle('kinematic').params  # type: ignore[attr-defined]
+    systems = _systems(size) if law == 'hrbr_fuzzy' else None
+    start = time.perf_counter()
+    run_batch(
+        course,
+        law=law,
+        plants=[plant] * size,
+        systems=systems,
+        lookahead_distance=[0.4 + 0.01 * k for k in range(size)],
+    )
+    return size / (time.perf_counter() - start)
+
+
+def measure_batch_runs(
+    *,
+    course: str = 'course3_b',
+    one_by_one_runs: int = 4,
+    dynamic_runs: int = 2,
+    workers: int = 2,
+    sizes: Sequence[int] = BATCH_SIZES,
+    repeats: int = 1,
+) -> dict[str, object]:
+    """Measure every throughput in this process (the pool for the dynamic model); return them."""
+    laws: dict[str, object] = {}
+    for law in ('hrbr_fuzzy', 'pure_pursuit'):
+        baseline = max(
+            _one_by_one(course, law, one_by_one_runs, 'kinematic') for _ in range(repeats)
+        )
+        batched = {str(n): max(_batched(course, law, n) for _ in range(repeats)) for n in sizes}
+        laws[law] = {
+            'one_by_one_runs_per_s': baseline,
+            'batched_runs_per_s': batched,
+            'ratio_to_one_by_one': {n: rate / baseline for n, rate in batched.items()},
+        }
+    dynamic_serial = _one_by_one(course, 'hrbr_fuzzy', dynamic_runs, 'dynamic')
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.objective import EvalTask, LawCandidate, evaluate_task  # noqa: PLC0415
+    from sim_jackal.dynamic.params import JackalParams  # noqa: PLC0415
+
+    tasks = [
+        EvalTask(
+            'dynamic',
+            load_course(course),
+            'hrbr_fuzzy',
+            (LawCandidate(system=s),),
+            (JackalParams(),),
+        )
+        for s in _systems(dynamic_runs)
+    ]
+    context = multiprocessing.get_context('spawn')
+    start = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        list(pool.map(evaluate_task, tasks))
+    dynamic_pool = dynamic_runs / (time.perf_counter() - start)
+    fuzzy = laws['hrbr_fuzzy']
+    assert isinstance(fuzzy, dict)  # noqa: S101
+    largest = str(max(sizes))
+    ratio = float(fuzzy['ratio_to_one_by_one'][largest])
+    return {
+        'benchmark': 'batch_runs',
+        'course': course,
+        'load_average': os.getloadavg(),
+        'laws': laws,
+        'dynamic': {
+            'one_by_one_runs_per_s': dynamic_serial,
+            'pool_runs_per_s': dynamic_pool,
+            'workers': workers,
+        },
+        'target': {
+            'batched_ratio_at_least': TARGET_RATIO,
+            'batch_size': int(largest),
+            'measured': ratio,
+            'met': ratio >= TARGET_RATIO,
+        },
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Measure and print the throughputs (``--json``: one JSON line); return 0."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--course', default='course3_b')
+    parser.add_argument('--runs', type=int, default=4, help='one-by-one kinematic runs')
+    parser.add_argument('--dynamic-runs', type=int, default=2)
+    parser.add_argument('--workers', type=int, default=2)
+    parser.add_argument('--sizes', type=int, nargs='+', default=list(BATCH_SIZES))
+    parser.add_argument('--repeats', type=int, default=1)
+    parser.add_argument('--json', action='store_true', help='print one JSON line only')
+    args = parser.parse_args(argv)
+    result = measure_batch_runs(
+        course=args.course,
+        one_by_one_runs=args.runs,
+        dynamic_runs=args.dynamic_runs,
+        workers=args.workers,
+        sizes=args.sizes,
+        repeats=args.repeats,
+    )
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    laws = result['laws']
+    assert isinstance(laws, dict)  # noqa: S101
+    for law, entry in laws.items():
+        print(f'{law}: one by one {entry["one_by_one_runs_per_s"]:.2f} runs/s')
+        for n, rate in entry['batched_runs_per_s'].items():
+            ratio = entry['ratio_to_one_by_one'][n]
+            print(f'  batched N={n:>3}: {rate:8.2f} runs/s  (×{ratio:.1f})')
+    print(f'dynamic: {result["dynamic"]}')
+    print(f'target: {result["target"]}')
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
