@@ -30,6 +30,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     'compare',
     'bench',
     'tune',
+    'sensitivity',
 )
 """Modules of :mod:`hrbr_fuzzy_nav.commands`, in the order their commands are listed."""
 

@@ -52,6 +52,8 @@ class BatchResult:
         aborted: the run was stopped early because |dist_err_line| exceeded the abort limit.
         completion_time_s: time of the first complete sample [s]; NaN if not completed.
         n_scored: samples in each run's scored window.
+        mean_abs_angular_accel_radps2: mean |Δω/Δt| of the commands over the window [rad/s²]
+            (``Score.mean_abs_angular_accel_radps2``); NaN with fewer than two samples.
         t_s: sample times, shape (steps,) [s].
         x_m: positions, shape (N, steps) [m] (empty unless recorded).
         y_m: positions, shape (N, steps) [m].
@@ -68,6 +70,7 @@ class BatchResult:
     aborted: np.ndarray[tuple[int], np.dtype[np.bool_]]
     completion_time_s: FloatArray
     n_scored: np.ndarray[tuple[int], np.dtype[np.int64]]
+    mean_abs_angular_accel_radps2: FloatArray
     t_s: FloatArray
     x_m: FloatArray
     y_m: FloatArray
@@ -171,6 +174,8 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
     yaws = np.zeros((rows, size)) if record else np.zeros((0, size))
     omegas = np.zeros((rows, size)) if record else np.zeros((0, size))
     last = np.full(size, -1, dtype=np.int64)  # the last scored sample of finished runs
+    previous_omega = np.zeros(size)
+    omega_steps = np.zeros(size)  # Σ |ω_k − ω_{k−1}| over each run's window
     completed = np.zeros(size, dtype=bool)
     aborted = np.zeros(size, dtype=bool)
     steps_taken = 0
@@ -194,6 +199,9 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
             omegas[step] = omega
         steps_taken = step + 1
         active = last < 0
+        if step:
+            omega_steps += np.where(active, np.abs(omega - previous_omega), 0.0)
+        previous_omega = omega
         newly = active & complete
         completed |= newly
         if abort_error_m is not None:
@@ -215,6 +223,8 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
     path = np.sum(np.where(window[1:], hops, 0.0), axis=0)
     t_s: FloatArray = np.arange(steps_taken, dtype=np.float64) * period_s
     completion = np.where(completed, last * period_s, np.nan)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        accel = np.where(n_scored > 1, omega_steps / ((n_scored - 1) * period_s), np.nan)
     return BatchResult(
         rmse_m=rmse,
         max_error_m=max_error,
@@ -224,6 +234,7 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
         aborted=aborted,
         completion_time_s=completion,
         n_scored=n_scored,
+        mean_abs_angular_accel_radps2=accel,
         t_s=t_s,
         x_m=xs[:steps_taken].T.copy() if record else np.zeros((size, 0)),
         y_m=ys[:steps_taken].T.copy() if record else np.zeros((size, 0)),

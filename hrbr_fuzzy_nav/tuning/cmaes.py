@@ -239,6 +239,9 @@ class _Evaluator:
                 max_error_m=reference.max_error_m[0][None, :],
                 cct_s=reference.cct_s[0][None, :],
                 completed=reference.completed[0][None, :],
+                angular_accel=None
+                if reference.angular_accel is None
+                else reference.angular_accel[0][None, :],
             )
             total += np.mean(run_costs(metrics, ref, self.problem.weights), axis=1)
         result: FloatArray = total / len(per_course)
@@ -299,6 +302,9 @@ def tune(
             max_error_m=reference.max_error_m[0][None, :],
             cct_s=reference.cct_s[0][None, :],
             completed=reference.completed[0][None, :],
+            angular_accel=None
+            if reference.angular_accel is None
+            else reference.angular_accel[0][None, :],
         )
         reference_costs += np.mean(run_costs(reference, ref, problem.weights), axis=1)
     nominal_cost = float(reference_costs[0]) / len(evaluator.reference)

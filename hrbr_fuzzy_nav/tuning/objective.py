@@ -4,10 +4,12 @@ A candidate (one parameter vector) is driven on every training course under ever
 variant. Each run r on course c gives the paper's metrics (PAPER.md §7) and the run's cost
 
     J_r = RMSE_r / RMSE⁰_c + w_me · ME_r / ME⁰_c + w_cct · (CCT_r / CCT⁰_c − 1)
-          + penalty · [run not completed]
+          + w_smooth · A_r / A⁰_c + penalty · [run not completed]
 
 relative to the nominal controller on the nominal plant on that course (⁰), so that every
-course weighs the same whatever its length or difficulty; the candidate's cost is the mean of
+course weighs the same whatever its length or difficulty (A is the mean |dω/dt| of the
+commands, the metrics module's ``mean_abs_angular_accel_radps2``: a smoothness term that keeps
+the optimiser from buying RMSE with a chattering command); the candidate's cost is the mean of
 J_r over its runs. RMSE is the primary term, max error and CCT are secondary (small weights);
 a run that does not complete — or leaves the course by more than ``abort_error_m`` — costs
 ``penalty`` more than any completed run could.
@@ -24,7 +26,7 @@ model runs one by one (:func:`hrbr_fuzzy_nav.runner.run_course`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 import math
 from typing import TYPE_CHECKING
 
@@ -63,12 +65,14 @@ class CostWeights:
     Attributes:
         max_error: w_me, weight of the relative max error.
         cct: w_cct, weight of the relative CCT excess.
+        smoothness: w_smooth, weight of the relative mean |dω/dt|.
         penalty: added for a run that does not complete.
         abort_error_m: a run is stopped (not completed) beyond this |dist_err_line| [m].
     """
 
     max_error: float = 0.25
     cct: float = 1.0
+    smoothness: float = 0.1
     penalty: float = 10.0
     abort_error_m: float = 3.0
 
@@ -147,7 +151,7 @@ class RunMetrics:
     max_error_m: FloatArray
     cct_s: FloatArray
     completed: np.ndarray[tuple[int, ...], np.dtype[np.bool_]]
-    extra: dict[str, FloatArray] = field(default_factory=dict)
+    angular_accel: FloatArray | None = None
 
 
 def run_costs(metrics: RunMetrics, reference: RunMetrics, weights: CostWeights) -> FloatArray:
@@ -158,6 +162,12 @@ def run_costs(metrics: RunMetrics, reference: RunMetrics, weights: CostWeights) 
         + weights.cct * (metrics.cct_s / reference.cct_s - 1.0)
         + weights.penalty * ~metrics.completed
     )
+    if (
+        weights.smoothness
+        and metrics.angular_accel is not None
+        and reference.angular_accel is not None
+    ):
+        cost = cost + weights.smoothness * metrics.angular_accel / reference.angular_accel
     return cost
 
 
@@ -194,6 +204,7 @@ def evaluate_kinematic(
         max_error_m=result.max_error_m.reshape(shape),
         cct_s=result.cct_s.reshape(shape),
         completed=result.completed.reshape(shape),
+        angular_accel=result.mean_abs_angular_accel_radps2.reshape(shape),
     )
 
 
@@ -220,6 +231,7 @@ def evaluate_dynamic(
     max_error = np.zeros(shape)
     cct = np.zeros(shape)
     completed = np.zeros(shape, dtype=bool)
+    accel = np.zeros(shape)
     for i, candidate in enumerate(candidates):
         params = LawParams(
             linear_velocity=course.speed_mps,
@@ -244,7 +256,10 @@ def evaluate_dynamic(
             s = run.score
             rmse[i, j], max_error[i, j], cct[i, j] = s.rmse_m, s.max_error_m, s.cct_s
             completed[i, j] = s.completed
-    return RunMetrics(rmse_m=rmse, max_error_m=max_error, cct_s=cct, completed=completed)
+            accel[i, j] = s.mean_abs_angular_accel_radps2
+    return RunMetrics(
+        rmse_m=rmse, max_error_m=max_error, cct_s=cct, completed=completed, angular_accel=accel
+    )
 
 
 @dataclass(frozen=True)

@@ -93,6 +93,9 @@ def test_batch_equals_one_by_one_runs(law: str, course_name: str) -> None:
         assert batch.max_error_m[i] == pytest.approx(one.score.max_error_m, abs=TOL)
         assert batch.cct_s[i] == pytest.approx(one.score.cct_s, abs=TOL)
         assert batch.completion_time_s[i] == pytest.approx(one.score.completion_time_s, abs=TOL)
+        assert batch.mean_abs_angular_accel_radps2[i] == pytest.approx(
+            one.score.mean_abs_angular_accel_radps2, rel=1e-9
+        )
 
 
 def test_batch_kinematic_follows_the_one_by_one_model_under_random_commands() -> None:

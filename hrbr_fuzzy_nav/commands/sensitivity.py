@@ -1,0 +1,75 @@
+"""``hrbr-nav sensitivity``: SALib Sobol indices (or a Morris screen) of RMSE and max error.
+
+See :mod:`hrbr_fuzzy_nav.tuning.sensitivity` (issue 11 §3).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+import shlex
+import sys
+
+from hrbr_fuzzy_nav.commands.outputs import check_output_dir
+from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.params import LAW_NAMES
+
+__all__ = ['register']
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``sensitivity`` to the ``hrbr-nav`` parser."""
+    parser = subparsers.add_parser(
+        'sensitivity',
+        help='global sensitivity of RMSE / max error to the MF and plant parameters (SALib)',
+        description=(
+            'Sobol first-order and total indices with confidence intervals (or a Morris '
+            'screen) of RMSE and max error, relative to the preset controller, over the '
+            "law's parameter vector and the plant's delay, speed factor and lags "
+            '(kinematic model, batched runs).'
+        ),
+    )
+    parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='law')
+    parser.add_argument('--courses', nargs='+', required=True, help='courses (or random:SEED)')
+    parser.add_argument('--samples', type=int, default=64, help='Sobol N or Morris trajectories')
+    parser.add_argument('--method', choices=('sobol', 'morris'), default='sobol')
+    parser.add_argument('--vehicle-config', type=Path, default=None, help='kinematic preset YAML')
+    parser.add_argument('--fis', type=Path, default=None, help='.fis (default: the shipped one)')
+    parser.add_argument('--seed', type=int, default=0, help='seed (>= 0)')
+    parser.add_argument('-o', '--out', type=Path, required=True, help='output folder')
+    parser.set_defaults(handler=sensitivity_command)
+
+
+def sensitivity_command(args: argparse.Namespace) -> int:
+    """Run ``hrbr-nav sensitivity``."""
+    check_output_dir(args.out, '-o')
+    if args.samples < 2:
+        msg = f'--samples: must be >= 2, got {args.samples}'
+        raise InputError(msg)
+    if args.seed < 0:
+        msg = f'--seed: must be >= 0, got {args.seed}'
+        raise InputError(msg)
+    from hrbr_fuzzy_nav.commands.tune import load_course_spec, load_presets  # noqa: PLC0415
+    from hrbr_fuzzy_nav.control.fuzzy import load_shipped_controller, read_fis  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.sensitivity import (  # noqa: PLC0415
+        format_sensitivity,
+        run_sensitivity,
+        write_sensitivity,
+    )
+
+    courses = [load_course_spec(c) for c in args.courses]
+    preset, _ = load_presets(args.vehicle_config, None)
+    system = read_fis(args.fis) if args.fis is not None else load_shipped_controller()
+    result = run_sensitivity(
+        law=args.law,
+        courses=courses,
+        preset=preset,
+        system=system,
+        samples=args.samples,
+        seed=args.seed,
+        method=args.method,
+    )
+    write_sensitivity(result, args.out, command=shlex.join(['hrbr-nav', *sys.argv[1:]]))
+    print(format_sensitivity(result, top=8))
+    print(f'{result.runs} runs; wrote {args.out / "sensitivity.md"}')
+    return 0
