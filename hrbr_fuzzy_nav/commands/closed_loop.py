@@ -80,6 +80,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--json', action='store_true', help='print one JSON object per law, one per line'
     )
     parser.add_argument('--timeout', type=float, default=1800.0, help='wall-clock limit [s]')
+    parser.add_argument(
+        '--fis',
+        type=Path,
+        default=None,
+        help=".fis for hrbr_fuzzy (the controller's fis_file; default: the shipped one)",
+    )
     parser.set_defaults(handler=closed_loop_command)
 
 
@@ -116,6 +122,10 @@ def check_arguments(args: argparse.Namespace) -> None:
     if args.out is not None:
         check_output_dir(args.out, '--out')
     load_course(args.course)
+    if getattr(args, 'fis', None) is not None:
+        from hrbr_fuzzy_nav.control.fuzzy import read_fis  # noqa: PLC0415
+
+        read_fis(args.fis)  # a bad file exits 2 here, before any process starts
 
 
 def closed_loop_command(args: argparse.Namespace) -> int:
@@ -145,6 +155,11 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             timeout_s=args.timeout,
             plot=args.plot is not None,
             log=None if args.json else sys.stderr,
+            extra_parameters=(
+                {'hrbr_controller': {'fis_file': str(args.fis.resolve())}}
+                if args.fis is not None and law == 'hrbr_fuzzy'
+                else None
+            ),
         )
         results.append(result)
         if args.json:

@@ -119,3 +119,14 @@ def test_bad_tune_input_exits_2_with_one_line(
     assert needle in err
     assert err.startswith('error: ')
     assert len(err.strip().splitlines()) == 1
+
+
+def test_closed_loop_refuses_an_unreadable_fis_before_starting(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / 'bad.fis'
+    bad.write_text('[System]\nName=broken\n', encoding='utf-8')
+    code = main(['closed-loop', '--course', 'step_3m', '--law', 'hrbr_fuzzy', '--fis', str(bad)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.startswith(f'error: {bad}')

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Regenerate docs/tuning.md (issue 11): tune both laws on the same budget, run the sensitivity
+# analyses, assemble the page. About 10 minutes on 2 loaded cores (the dynamic rows of the
+# reports are most of it). Presets: config/kinematic_real.yaml and config/jackal_real.yaml
+# when they exist (issue 10), else the provisional kinematic preset of test/data and the
+# default dynamic model; override with KINEMATIC=... DYNAMIC=...
+set -euo pipefail
+cd "$(dirname "$0")/.."
+NAV=${NAV:-.venv/bin/hrbr-nav}
+PY=${PY:-.venv/bin/python}
+if [[ -z "${KINEMATIC:-}" ]]; then
+  if [[ -f config/kinematic_real.yaml ]]; then KINEMATIC=config/kinematic_real.yaml
+  else KINEMATIC=test/data/tuning/kinematic_provisional.yaml; fi
+fi
+if [[ -z "${DYNAMIC:-}" ]]; then
+  if [[ -f config/jackal_real.yaml ]]; then DYNAMIC=config/jackal_real.yaml
+  else DYNAMIC=config/jackal.yaml; fi
+fi
+TRAIN=${TRAIN:-"line_offset_1m step_3m course1_figure8"}
+BUDGET=${BUDGET:-2000}
+SEED=${SEED:-0}
+OUT=docs/tuning
+mkdir -p "$OUT"
+# shellcheck disable=SC2086
+"$NAV" tune --courses $TRAIN --law hrbr_fuzzy --budget "$BUDGET" --seed "$SEED" \
+  --vehicle-config "$KINEMATIC" --dynamic-config "$DYNAMIC" \
+  -o config/fuzzy/hrbr_tuned.fis --overwrite --report "$OUT/hrbr_fuzzy"
+# shellcheck disable=SC2086
+"$NAV" tune --courses $TRAIN --law pure_pursuit --budget "$BUDGET" --seed "$SEED" \
+  --vehicle-config "$KINEMATIC" --dynamic-config "$DYNAMIC" \
+  -o config/pure_pursuit_tuned.yaml --overwrite --report "$OUT/pure_pursuit"
+# shellcheck disable=SC2086
+"$NAV" sensitivity --law hrbr_fuzzy --courses $TRAIN --samples "${SAMPLES:-32}" \
+  --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_hrbr_fuzzy"
+# shellcheck disable=SC2086
+"$NAV" sensitivity --law pure_pursuit --courses $TRAIN --samples "${SAMPLES:-32}" \
+  --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_pure_pursuit"
+"$PY" -m hrbr_fuzzy_nav.tuning.docs "$OUT" -o docs/tuning.md
