@@ -10,6 +10,11 @@ and pure pursuit (per-candidate lookahead):
 
 Target: batched (N = 64) ≥ 10× the one-by-one throughput on the kinematic model, fuzzy law.
 
+Throughput is measured in runs per CPU second of this process (``time.process_time``; all of
+it single-threaded), which a loaded machine does not distort the way it distorts wall time;
+the one-by-one and batched measurements are interleaved over ``--repeats`` rounds and the best
+round of each is kept. Wall-clock rates are reported beside them.
+
 Usage: ``.venv/bin/python bench/batch_runs.py [--course course3_b] [--repeats 2] [--json]``
 """
 
@@ -43,8 +48,8 @@ def _systems(count: int) -> list[FuzzySystem]:
     return [space.decode(rng.uniform(-0.2, 0.2, space.dimension)) for _ in range(count)]
 
 
-def _one_by_one(course_name: str, law: str, runs: int, model: str) -> float:
-    """Return runs per second of ``runs`` sequential ``run_course`` calls."""
+def _one_by_one(course_name: str, law: str, runs: int, model: str) -> tuple[float, float]:
+    """Return (runs per CPU s, runs per wall s) of ``runs`` sequential ``run_course`` calls."""
     from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.params import LawParams  # noqa: PLC0415
@@ -54,6 +59,7 @@ def _one_by_one(course_name: str, law: str, runs: int, model: str) -> float:
     course = load_course(course_name)
     systems = _systems(runs)
     start = time.perf_counter()
+    cpu = time.process_time()
     for k in range(runs):
         params = LawParams(lookahead_distance=0.4 + 0.05 * k)
         tracker = (
@@ -67,10 +73,10 @@ def _one_by_one(course_name: str, law: str, runs: int, model: str) -> float:
             max_angular_velocity=4.0,
             far_point_k=0.95,
         )
-    return runs / (time.perf_counter() - start)
+    return runs / (time.process_time() - cpu), runs / (time.perf_counter() - start)
 
 
-def _batched(course_name: str, law: str, size: int) -> float:
+def _batched(course_name: str, law: str, size: int) -> tuple[float, float]:
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.tuning.batch import run_batch  # noqa: PLC0415
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
@@ -79,6 +85,7 @@ def _batched(course_name: str, law: str, size: int) -> float:
     plant = make_vehicle('kinematic').params  # type: ignore[attr-defined]
     systems = _systems(size) if law == 'hrbr_fuzzy' else None
     start = time.perf_counter()
+    cpu = time.process_time()
     run_batch(
         course,
         law=law,
@@ -86,7 +93,7 @@ def _batched(course_name: str, law: str, size: int) -> float:
         systems=systems,
         lookahead_distance=[0.4 + 0.01 * k for k in range(size)],
     )
-    return size / (time.perf_counter() - start)
+    return size / (time.process_time() - cpu), size / (time.perf_counter() - start)
 
 
 def measure_batch_runs(
@@ -101,16 +108,29 @@ def measure_batch_runs(
     """Measure every throughput in this process (the pool for the dynamic model); return them."""
     laws: dict[str, object] = {}
     for law in ('hrbr_fuzzy', 'pure_pursuit'):
-        baseline = max(
-            _one_by_one(course, law, one_by_one_runs, 'kinematic') for _ in range(repeats)
-        )
-        batched = {str(n): max(_batched(course, law, n) for _ in range(repeats)) for n in sizes}
+        base_cpu = base_wall = 0.0
+        cpu_rates = {str(n): 0.0 for n in sizes}
+        wall_rates = {str(n): 0.0 for n in sizes}
+        for _ in range(repeats):  # interleaved rounds; the best of each kept
+            c, w = _one_by_one(course, law, one_by_one_runs, 'kinematic')
+            base_cpu, base_wall = max(base_cpu, c), max(base_wall, w)
+            for n in sizes:
+                c, w = _batched(course, law, n)
+                cpu_rates[str(n)] = max(cpu_rates[str(n)], c)
+                wall_rates[str(n)] = max(wall_rates[str(n)], w)
         laws[law] = {
-            'one_by_one_runs_per_s': baseline,
-            'batched_runs_per_s': batched,
-            'ratio_to_one_by_one': {n: rate / baseline for n, rate in batched.items()},
+            'one_by_one_runs_per_s': base_cpu,
+            'batched_runs_per_s': cpu_rates,
+            'ratio_to_one_by_one': {n: rate / base_cpu for n, rate in cpu_rates.items()},
+            'wall': {
+                'one_by_one_runs_per_s': base_wall,
+                'batched_runs_per_s': wall_rates,
+                'ratio_to_one_by_one': {n: rate / base_wall for n, rate in wall_rates.items()},
+            },
         }
-    dynamic_serial = _one_by_one(course, 'hrbr_fuzzy', dynamic_runs, 'dynamic')
+    dynamic_serial, dynamic_serial_wall = _one_by_one(
+        course, 'hrbr_fuzzy', dynamic_runs, 'dynamic'
+    )
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.tuning.objective import EvalTask, LawCandidate, evaluate_task  # noqa: PLC0415
     from sim_jackal.dynamic.params import JackalParams  # noqa: PLC0415
@@ -141,7 +161,8 @@ def measure_batch_runs(
         'laws': laws,
         'dynamic': {
             'one_by_one_runs_per_s': dynamic_serial,
-            'pool_runs_per_s': dynamic_pool,
+            'one_by_one_wall_runs_per_s': dynamic_serial_wall,
+            'pool_wall_runs_per_s': dynamic_pool,
             'workers': workers,
         },
         'target': {

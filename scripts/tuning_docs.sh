@@ -16,7 +16,11 @@ if [[ -z "${DYNAMIC:-}" ]]; then
   if [[ -f config/jackal_real.yaml ]]; then DYNAMIC=config/jackal_real.yaml
   else DYNAMIC=config/jackal.yaml; fi
 fi
-TRAIN=${TRAIN:-"line_offset_1m step_3m course1_figure8"}
+# The shipped tuning courses plus two seeded random smooth courses (seeds disjoint from the
+# report's random hold-outs 1-3): trained on the shipped courses alone, the tuned controller
+# overfits their waypoint spacing and is worse on random courses (docs/tuning.md).
+TRAIN=${TRAIN:-"line_offset_1m step_3m course1_figure8 random:101 random:102"}
+SENS_COURSES=${SENS_COURSES:-"step_3m course1_figure8 random:101"}
 BUDGET=${BUDGET:-2000}
 SEED=${SEED:-0}
 OUT=docs/tuning
@@ -30,9 +34,9 @@ mkdir -p "$OUT"
   --vehicle-config "$KINEMATIC" --dynamic-config "$DYNAMIC" \
   -o config/pure_pursuit_tuned.yaml --overwrite --report "$OUT/pure_pursuit"
 # shellcheck disable=SC2086
-"$NAV" sensitivity --law hrbr_fuzzy --courses $TRAIN --samples "${SAMPLES:-32}" \
+"$NAV" sensitivity --law hrbr_fuzzy --courses $SENS_COURSES --samples "${SAMPLES:-32}" \
   --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_hrbr_fuzzy"
 # shellcheck disable=SC2086
-"$NAV" sensitivity --law pure_pursuit --courses $TRAIN --samples "${SAMPLES:-32}" \
+"$NAV" sensitivity --law pure_pursuit --courses $SENS_COURSES --samples "${SAMPLES:-32}" \
   --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_pure_pursuit"
 "$PY" -m hrbr_fuzzy_nav.tuning.docs "$OUT" -o docs/tuning.md

@@ -411,7 +411,8 @@ def _section_batch(r: Mapping[str, object], targets: list[str]) -> list[str]:
         '',
         f'Course `{r.get("course")}`; baseline: one-by-one `runner.run_course` on the kinematic '
         'model in the same run; batched: `tuning.batch.run_batch` with N candidates in '
-        f'lock-step (different membership functions / lookaheads). Load average '
+        'lock-step (different membership functions / lookaheads). Runs per CPU second of the '
+        'process (interleaved rounds, best kept; wall-clock ratios in brackets). Load average '
         f'{r.get("load_average")}.',
         '',
         '| law | one by one runs/s | batched N: runs/s (ratio) |',
@@ -422,15 +423,18 @@ def _section_batch(r: Mapping[str, object], targets: list[str]) -> list[str]:
         e = _dict(entry)
         rates = _dict(e.get('batched_runs_per_s'))
         ratios = _dict(e.get('ratio_to_one_by_one'))
+        wall = _dict(_dict(e.get('wall')).get('ratio_to_one_by_one'))
         cells = ', '.join(
-            f'N={n}: {_f(rate, 1)} (×{_f(ratios.get(n), 1)})' for n, rate in rates.items()
+            f'N={n}: {_f(rate, 1)} (×{_f(ratios.get(n), 1)}; wall ×{_f(wall.get(n), 1)})'
+            for n, rate in rates.items()
         )
         lines.append(f'| {law} | {_f(e.get("one_by_one_runs_per_s"), 2)} | {cells} |')
     dyn = _dict(r.get('dynamic'))
     lines += [
         '',
-        f'Dynamic model, one by one: {_f(dyn.get("one_by_one_runs_per_s"), 3)} runs/s in one '
-        f'process, {_f(dyn.get("pool_runs_per_s"), 3)} runs/s in a pool of '
+        f'Dynamic model, one by one: {_f(dyn.get("one_by_one_runs_per_s"), 3)} runs per CPU s '
+        f'({_f(dyn.get("one_by_one_wall_runs_per_s"), 3)} per wall s) in one process, '
+        f'{_f(dyn.get("pool_wall_runs_per_s"), 3)} per wall s in a pool of '
         f'{dyn.get("workers")} processes.',
         '',
     ]
