@@ -130,3 +130,23 @@ def test_closed_loop_refuses_an_unreadable_fis_before_starting(
     err = capsys.readouterr().err
     assert code == 2
     assert err.startswith(f'error: {bad}')
+
+
+@pytest.mark.slow
+def test_tuning_on_the_dynamic_model_runs_one_by_one() -> None:
+    from sim_jackal.dynamic.params import JackalParams  # noqa: PLC0415
+
+    problem = TuneProblem(
+        law='pure_pursuit',
+        courses=(load_course('step_3m'),),
+        model='dynamic',
+        dynamic=JackalParams(),
+        variants=plant_variants(1),
+        budget=3,
+        seed=0,
+        popsize=2,
+    )
+    result = tune(problem)
+    assert result.runs == 3
+    assert len(result.history) == 1
+    assert result.cost_best <= result.cost_nominal
