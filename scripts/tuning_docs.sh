@@ -30,7 +30,7 @@ mkdir -p "$OUT"
   --vehicle-config "$KINEMATIC" --dynamic-config "$DYNAMIC" \
   -o config/fuzzy/hrbr_tuned.fis --overwrite --report "$OUT/hrbr_fuzzy"
 # shellcheck disable=SC2086
-"$NAV" tune --courses $TRAIN --law pure_pursuit --budget "$BUDGET" --seed "$SEED" \
+"$NAV" tune --courses $TRAIN --law pure_pursuit --budget "$BUDGET" --seed "$SEED" --popsize 8 \
   --vehicle-config "$KINEMATIC" --dynamic-config "$DYNAMIC" \
   -o config/pure_pursuit_tuned.yaml --overwrite --report "$OUT/pure_pursuit"
 # shellcheck disable=SC2086
