@@ -12,6 +12,7 @@ from hrbr_fuzzy_nav.control.fuzzy import format_fis, load_shipped_controller, re
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, tune
 from hrbr_fuzzy_nav.tuning.objective import plant_variants
+from sim_jackal.dynamic.params import JackalParams
 from sim_jackal.kinematic import KinematicParams
 
 PROVISIONAL = Path(__file__).parents[3] / 'data' / 'tuning' / 'kinematic_provisional.yaml'
@@ -134,8 +135,6 @@ def test_closed_loop_refuses_an_unreadable_fis_before_starting(
 
 @pytest.mark.slow
 def test_tuning_on_the_dynamic_model_runs_one_by_one() -> None:
-    from sim_jackal.dynamic.params import JackalParams  # noqa: PLC0415
-
     problem = TuneProblem(
         law='pure_pursuit',
         courses=(load_course('step_3m'),),
