@@ -391,6 +391,8 @@ class BatchFis:
             msg = 'BatchFis: needs at least one system'
             raise FisError(msg)
         self.size = len(systems)
+        self._ones = np.ones((self.size, 1))
+        self._zeros = np.zeros((self.size, 1))
         self._check_structure(systems)
         self._compile_inputs(systems)
         self._compile_output(systems)
@@ -534,6 +536,10 @@ class BatchFis:
             np.stack(pair_sum, axis=1) if pair_sum else np.zeros((n, 0, degree, degree))
         )
         self._pair_x = np.stack(pair_x, axis=1) if pair_x else np.zeros((n, 0, degree, degree))
+        self._m_stack = np.stack([m_sum.reshape(n, -1), m_x.reshape(n, -1)], axis=2)
+        self._pair_stack = np.stack(
+            [self._pair_sum.reshape(n, -1), self._pair_x.reshape(n, -1)], axis=2
+        )
         lo, hi = variable.range
         self._midpoint = (lo + hi) / 2.0
 
@@ -545,18 +551,20 @@ class BatchFis:
         """
         x = inputs[:, self._column]
         a, b, c, d = self._a, self._b, self._c, self._d
-        rise = np.where(x >= b, 1.0, np.where(x >= a, (x - a) / self._rise_den, 0.0))
-        fall = np.where(x <= c, 1.0, np.where(x <= d, (d - x) / self._fall_den, 0.0))
+        # MATLAB trapmf: (x − a)/(b − a) below b, 1 on [b, c], (d − x)/(d − c) above c, 0
+        # outside [a, d]; a degenerate side (a = b or c = d) is a step (its den is 1 here).
+        rise = np.where(x >= b, 1.0, np.maximum((x - a) / self._rise_den, 0.0))
+        fall = np.where(x <= c, 1.0, np.maximum((d - x) / self._fall_den, 0.0))
         mu = np.minimum(rise, fall)
         if self._is_tri.any():  # trimf: 0 at the feet, 1 only at the peak
             tri = np.where(x == b, 1.0, np.where((x > a) & (x < d), mu, 0.0))
             mu = np.where(self._is_tri, tri, mu)
-        mu = np.concatenate([mu, np.ones((self.size, 1))], axis=1)
+        mu = np.concatenate([mu, self._ones], axis=1)
         picked = mu[:, self._gather]  # (N, rules, width)
         strength = picked[:, :, 0]
         for column in range(1, picked.shape[2]):
             strength = strength * picked[:, :, column]
-        strength = np.concatenate([strength * self._weights, np.zeros((self.size, 1))], axis=1)
+        strength = np.concatenate([strength * self._weights, self._zeros], axis=1)
         slotted = strength[:, self._slots]  # (N, groups, degree), zero-padded
         # P_k(t) = Π_{r→k} (1 − f_r t), built rule by rule in rule order (inference.py).
         poly = np.zeros((self._degree + 1, *slotted.shape[:2]))
@@ -564,12 +572,15 @@ class BatchFis:
         for step in range(1, self._degree + 1):
             poly[1 : step + 1] -= slotted[:, :, step - 1] * poly[:step]
         coeff = np.moveaxis(poly[1:], 0, -1)  # (N, groups, degree)
-        total = -(self._m_sum * coeff).sum(axis=(1, 2))
-        moment = -(self._m_x * coeff).sum(axis=(1, 2))
+        # (Σ μ, Σ x μ) = −Σ_k Σ_a c_ka M_ka − Σ_pairs Σ_ab c_ua c_wb M_uw,ab, each sum one
+        # batched matrix product against the stacked moments (N, terms, 2).
+        sums = np.matmul(coeff.reshape(self.size, 1, -1), self._m_stack)[:, 0, :]
         if self._pair_u.size:
-            cu = coeff[:, self._pair_u, :]
+            cu = coeff[:, self._pair_u, :, None]
             cw = coeff[:, self._pair_w, None, :]
-            total -= (cu * (self._pair_sum * cw).sum(axis=3)).sum(axis=(1, 2))
-            moment -= (cu * (self._pair_x * cw).sum(axis=3)).sum(axis=(1, 2))
+            outer = (cu * cw).reshape(self.size, 1, -1)
+            sums = sums + np.matmul(outer, self._pair_stack)[:, 0, :]
+        total = -sums[:, 0]
+        moment = -sums[:, 1]
         nonzero = total != 0.0
         return np.where(nonzero, moment / np.where(nonzero, total, 1.0), self._midpoint)

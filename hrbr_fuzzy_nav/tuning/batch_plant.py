@@ -146,6 +146,7 @@ class BatchKinematic:
         self._head = np.zeros(self.size, dtype=np.int64)
         self._active_v = np.zeros(self.size)
         self._active_w = np.zeros(self.size)
+        self._active_tv, self._active_tw = self._targets(self._active_v, self._active_w)
         self._last_period = -1.0
         self._layouts: dict[tuple[int, bytes], _PieceLayout] = {}
 
@@ -161,6 +162,7 @@ class BatchKinematic:
         self._head = np.zeros(self.size, dtype=np.int64)
         self._active_v = np.zeros(self.size)
         self._active_w = np.zeros(self.size)
+        self._active_tv, self._active_tw = self._targets(self._active_v, self._active_w)
         return self.state
 
     @property
@@ -204,6 +206,7 @@ class BatchKinematic:
             self._active_v = np.where(due, self._ring_v[self._rows, slot], self._active_v)
             self._active_w = np.where(due, self._ring_w[self._rows, slot], self._active_w)
             self._head = self._head + due
+            self._active_tv, self._active_tw = self._targets(self._active_v, self._active_w)
 
     # ------------------------------------------------------------------ targets and lags
 
@@ -356,29 +359,33 @@ class BatchKinematic:
         new_v = self._ring_v[self._rows, head_slot]
         new_w = self._ring_w[self._rows, head_slot]
         layout = self._layout(bounds, release)
-        old_tv, old_tw = self._targets(self._active_v, self._active_w)
+        old_tv, old_tw = self._active_tv, self._active_tw
         new_tv, new_tw = self._targets(new_v, new_w)
         v_end, distance = self._lag(self._v, old_tv, new_tv, layout.h, layout.speed)
         w_end, dyaw = self._lag(self._w, old_tw, new_tw, layout.h, layout.turn)
         half = 0.5 * dyaw
-        with np.errstate(divide='ignore', invalid='ignore'):
-            sinc = np.where(np.abs(half) < 1e-4, 1.0 - half * half / 6.0, np.sin(half) / half)
+        # sinc(Δθ/2): the series 1 − h²/6 + h⁴/120 is exact to rounding for |h| < 0.01 (the
+        # next term is below 2e-16 relative), i.e. |ω| < 20 rad/s over 1 ms; sin(h)/h beyond.
+        h2 = half * half
+        sinc = 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0)
+        wide = np.abs(half) >= 0.01  # noqa: PLR2004
+        if wide.any():
+            with np.errstate(divide='ignore', invalid='ignore'):
+                sinc = np.where(wide, np.sin(half) / half, sinc)
         chord = distance * sinc
-        yaw_start = np.cumsum(np.concatenate([self._yaw[:, None], dyaw], axis=1), axis=1)
-        heading = yaw_start[:, :-1] + half
-        self._x = np.cumsum(
-            np.concatenate([self._x[:, None], chord * np.cos(heading)], axis=1), axis=1
-        )[:, -1]
-        self._y = np.cumsum(
-            np.concatenate([self._y[:, None], chord * np.sin(heading)], axis=1), axis=1
-        )[:, -1]
-        self._yaw = yaw_start[:, -1]
+        turned = np.cumsum(dyaw, axis=1)  # heading change at each piece's end
+        heading = self._yaw[:, None] + (turned - half)  # the heading at each piece's middle
+        self._x = self._x + np.sum(chord * np.cos(heading), axis=1)
+        self._y = self._y + np.sum(chord * np.sin(heading), axis=1)
+        self._yaw = self._yaw + turned[:, -1]
         self._v = v_end
         self._w = w_end
         # The released command is active after this period if it acted inside it.
         acted = layout.inside
         self._active_v = np.where(acted, new_v, self._active_v)
         self._active_w = np.where(acted, new_w, self._active_w)
+        self._active_tv = np.where(acted, new_tv, old_tv)
+        self._active_tw = np.where(acted, new_tw, old_tw)
         self._head = self._head + acted
         self._t_s = float(bounds[-1])
         return self.state
