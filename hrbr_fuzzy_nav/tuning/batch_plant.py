@@ -368,7 +368,7 @@ class BatchKinematic:
         # next term is below 2e-16 relative), i.e. |ω| < 20 rad/s over 1 ms; sin(h)/h beyond.
         h2 = half * half
         sinc = 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0)
-        wide = np.abs(half) >= 0.01  # noqa: PLR2004
+        wide = np.abs(half) >= 0.01
         if wide.any():
             with np.errstate(divide='ignore', invalid='ignore'):
                 sinc = np.where(wide, np.sin(half) / half, sinc)
