@@ -203,7 +203,10 @@ def tune_command(args: argparse.Namespace) -> int:
     args.output.parent.mkdir(parents=True, exist_ok=True)
     if args.law == 'hrbr_fuzzy':
         assert result.system is not None  # noqa: S101 - the fuzzy law gives a system
-        write_fis(result.system, args.output, overwrite=True)
+        from dataclasses import replace  # noqa: PLC0415
+
+        tuned = replace(result.system, name=f'{system.name}_tuned')
+        write_fis(tuned, args.output, overwrite=True)
     else:
         args.output.write_text(
             f'# hrbr-nav tune: pure pursuit lookahead tuned with CMA-ES\n'
