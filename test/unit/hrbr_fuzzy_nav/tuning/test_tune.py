@@ -58,7 +58,9 @@ def test_a_dask_cluster_gives_the_local_result() -> None:
     distributed = pytest.importorskip('distributed')
     local = tune(_problem('hrbr_fuzzy', seed=2))
     with (
-        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False) as cluster,
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
         distributed.Client(cluster) as client,
     ):
         remote = tune(_problem('hrbr_fuzzy', seed=2), executor=client.get_executor(pure=False))
