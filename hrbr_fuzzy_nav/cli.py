@@ -29,6 +29,8 @@ COMMAND_MODULES: tuple[str, ...] = (
     'sim',
     'compare',
     'bench',
+    'tune',
+    'sensitivity',
 )
 """Modules of :mod:`hrbr_fuzzy_nav.commands`, in the order their commands are listed."""
 

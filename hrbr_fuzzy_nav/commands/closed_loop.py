@@ -102,6 +102,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     parser.add_argument('--timeout', type=float, default=1800.0, help='wall-clock limit [s]')
     add_anchoring_arguments(parser)
+    parser.add_argument(
+        '--fis',
+        type=Path,
+        default=None,
+        help=".fis for hrbr_fuzzy (the controller's fis_file; default: the shipped one)",
+    )
     parser.set_defaults(handler=closed_loop_command)
 
 
@@ -133,6 +139,10 @@ def check_arguments(args: argparse.Namespace) -> None:
     if args.out is not None:
         check_output_dir(args.out, '--out')
     start_pose_argument(args)
+    if args.fis is not None:
+        from hrbr_fuzzy_nav.control.fuzzy import read_fis  # noqa: PLC0415
+
+        read_fis(args.fis)  # a bad file exits 2 here, before any process starts
 
 
 def closed_loop_command(args: argparse.Namespace) -> int:
@@ -164,6 +174,11 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             log=None if args.json else sys.stderr,
             course_frame=args.course_frame,
             start_pose=start_pose_argument(args),
+            extra_parameters=(
+                {'hrbr_controller': {'fis_file': str(args.fis.resolve())}}
+                if args.fis is not None and law == 'hrbr_fuzzy'
+                else None
+            ),
         )
         results.append(result)
         if args.json:
