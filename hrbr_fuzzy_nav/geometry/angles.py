@@ -49,9 +49,9 @@ def wrap_to_pi(angle: float | FloatArray) -> float | FloatArray:
         return value
     if not math.isfinite(value):
         return math.nan
-    wrapped_value = math.pi - math.fmod(math.pi - value, _TWO_PI)
-    if wrapped_value > math.pi:  # fmod keeps the sign of a negative dividend
-        wrapped_value -= _TWO_PI
+    # Python's float % is numpy's np.mod (fmod, then + 2π for a negative remainder), so a
+    # float and an array element wrap to the same bits.
+    wrapped_value = math.pi - (math.pi - value) % _TWO_PI
     if wrapped_value <= -math.pi:
         wrapped_value = math.pi
     return wrapped_value

@@ -63,3 +63,10 @@ def test_wrap_to_pi_tiny_negative_multiple_stays_in_range() -> None:
     assert -math.pi < wrap_to_pi(a) <= math.pi
     a_arr = wrap_to_pi(np.array([-3.0 * math.pi - 1e-15]))
     assert ((a_arr > -math.pi) & (a_arr <= math.pi)).all()
+
+
+def test_a_float_and_an_array_element_wrap_to_the_same_bits() -> None:
+    # 3.6 rad wrapped with fmod-then-subtract gave -2.683185307179586 for a float and
+    # -2.6831853071795866 for an array (the counterexample hypothesis found).
+    angles = [3.6, -3.6, 7.0, -7.0, 100.0, -100.0, 3 * math.pi, -3 * math.pi, 1e6]
+    assert wrap_to_pi(np.array(angles)).tolist() == [wrap_to_pi(a) for a in angles]
