@@ -52,11 +52,13 @@ setup(
             'ros-jazzy-common-interfaces',
             'ros-jazzy-rmw-fastrtps-cpp',
         ],
-        # scikit-fuzzy 0.5.0 imports scipy (a core dependency) and networkx but does not declare them.
+        # scikit-fuzzy 0.5.0 imports scipy (a core dependency) and networkx but does not
+        # declare them.
         'bench': ['scikit-fuzzy>=0.5', 'networkx>=3.0'],
         'test': [
             'pytest>=8',
             'pytest-cov>=5',
+            'coverage>=7.10.3',  # [tool.coverage.run] patch = ['subprocess']: the ROS nodes
             'pytest-timeout>=2.3',
             'hypothesis>=6.100',
             'ruff>=0.6',

@@ -67,6 +67,9 @@ def test_controller_keeps_up_with_1khz_odometry_for_60_s(ros_graph: RosGraph) ->
     settings = ControllerSettings(
         law='hrbr_fuzzy', course=course, control_rate=0.0, odom_timeout=10.0, cmd_vel_stamped=True
     )
+    # The node as shipped, not under coverage's tracer (pyproject.toml, patch = subprocess):
+    # this test is about keeping up, and tracing slows each control step ~2.4x (p50 61 -> 144 us).
+    ros_graph.env.pop('COVERAGE_PROCESS_CONFIG', None)
     controller = ros_graph.start(
         'hrbr_controller',
         {
