@@ -25,11 +25,21 @@ the odometry was published (the same system clock). Reported: p50, p99, max per 
 Baseline, same run: a trivial echo node (``--echo-node``, a second process started the same
 way, with the same spin loop as the controller) that answers each Odometry with a TwistStamped
 carrying the odometry's x; its round trip is bare rclpy + DDS transport, and the controller's
-latency is reported as a ratio to it.
+latency is reported as a ratio to it. The machine is shared and its load changes from second
+to second, so the 50 Hz and 1 kHz phases alternate between the two nodes in blocks of
+``--block`` s (1 s; 0 = all of a phase to the echo node first, as before): both nodes see the
+same load. The sustained 1 kHz phase goes to each node in one piece.
+
+Where the time goes: ``--stages`` runs the controller instrumented
+(``bench/controller_stages.py``) and has the echo node record the same stamps, and splits
+every round trip into inbound (DDS, wake-up, take), the node's work, the publish call and
+outbound, with the garbage collections of each phase; ``--variant`` tries changes of the
+controller without editing it (``gc_off``, ``gc_freeze``, ``no_diagnostics``).
 
 Targets: controller p99 < 2 ms at 50 Hz; no dropped message at 1 kHz for 60 s.
 
-Usage: ``.venv/bin/python bench/loop_latency.py [--phase 5] [--duration 60] [--json]``
+Usage: ``.venv/bin/python bench/loop_latency.py [--phase 5] [--duration 60] [--block 1]
+[--stages] [--variant gc_off] [--json]``
 """
 
 from __future__ import annotations
@@ -48,6 +58,7 @@ import numpy as np
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
+    from types import ModuleType
 
     from hrbr_fuzzy_nav.closed_loop import NodeProcess
     from hrbr_fuzzy_nav.types import FloatArray
@@ -57,6 +68,9 @@ DROP_TARGET = 0
 WIGGLE_AMPLITUDE_M = 0.3
 WIGGLE_WAVELENGTH_M = 4.0
 ECHO_READY = 'echo node ready'
+TARGETS = ('echo', 'controller')
+BLOCK_S = 1.0
+"""The 50 Hz and 1 kHz phases alternate between the nodes in blocks this long [s]."""
 
 
 # ----------------------------------------------------------------------------- echo node
@@ -93,7 +107,25 @@ def run_echo_node() -> int:
         out.twist.linear.z = float(msg.header.stamp.nanosec)
         publisher.publish(out)
 
-    node.create_subscription(Odometry, 'echo/odom', echo, ODOM_QUEUE_DEPTH)
+    stages_out = os.environ.get('HRBR_STAGES_OUT', '')
+    callback = echo
+    if stages_out:  # --stages: the same stamps as bench/controller_stages.py
+        recorder = _stages_module().StageRecorder()
+        original_publish = publisher.publish
+
+        def timed_publish(msg: TwistStamped) -> None:
+            recorder.publish()
+            original_publish(msg)
+            recorder.published()
+
+        publisher.publish = timed_publish  # type: ignore[method-assign]
+
+        def callback(msg: Odometry) -> None:
+            recorder.entry(msg.header.stamp)
+            echo(msg)
+            recorder.end()
+
+    node.create_subscription(Odometry, 'echo/odom', callback, ODOM_QUEUE_DEPTH)
     print(ECHO_READY, flush=True)
     try:
         with stop_on_signals():
@@ -103,7 +135,21 @@ def run_echo_node() -> int:
     finally:
         node.destroy_node()  # type: ignore[no-untyped-call]
         rclpy.try_shutdown()
+        if stages_out:
+            recorder.write(stages_out, [])
     return 0
+
+
+def _stages_module() -> ModuleType:
+    """``bench/controller_stages.py``, imported from beside this file."""
+    import importlib.util  # noqa: PLC0415
+
+    path = Path(__file__).resolve().with_name('controller_stages.py')
+    spec = importlib.util.spec_from_file_location('controller_stages', path)
+    assert spec is not None and spec.loader is not None  # noqa: S101, PT018
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 # ----------------------------------------------------------------------------- poses
@@ -391,7 +437,7 @@ def _phase_result(
     return result
 
 
-def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
+def measure_loop_latency(  # noqa: PLR0912, PLR0915 - one sequential procedure
     *,
     phase_s: float = 5.0,
     duration_s: float = 10.0,
@@ -399,6 +445,9 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
     law: str = 'hrbr_fuzzy',
     log_dir: Path | None = None,
     verbose: bool = False,
+    stages: bool = False,
+    variant: str = '',
+    block_s: float = BLOCK_S,
 ) -> dict[str, object]:
     """Measure the controller's and the echo baseline's latency; return the result dict.
 
@@ -409,6 +458,12 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
         law: the controller's law.
         log_dir: where the node logs go (a temporary folder if None).
         verbose: print progress to stderr.
+        stages: run the controller instrumented (``bench/controller_stages.py``) and add,
+            per phase, where its time went beside the round trips (``stages``).
+        variant: ``controller_stages.py`` variants (``gc_off``, ``gc_freeze``,
+            ``no_diagnostics``), comma-separated; implies ``stages``.
+        block_s: the 50 Hz and 1 kHz phases alternate between the two nodes in blocks of
+            this length [s] (0 = all of a phase to the echo node, then to the controller).
 
     Returns:
         ``{'benchmark': 'loop_latency', 'phases': [...], 'ratios': {...}, 'targets': {...}}``.
@@ -447,40 +502,55 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
     nodes: list[NodeProcess] = []
     probe: Probe | None = None
     results: list[dict[str, object]] = []
+    stages = stages or bool(variant)
+    stage_paths = {
+        'controller': log_dir / 'controller_stages.json',
+        'echo': log_dir / 'echo_stages.json',
+    }
+    controller_parameters: dict[str, object] = {
+        'law': law,
+        'course': course,
+        'control_rate': 0.0,
+        'odom_timeout': settings.odom_timeout,
+        'cmd_vel_stamped': True,
+    }
+    matched: dict[str, list[tuple[list[int], dict[int, int]]]] = {'controller': [], 'echo': []}
     try:
-        controller = NodeProcess.start(
-            'hrbr_controller',
-            {
-                'law': law,
-                'course': course,
-                'control_rate': 0.0,
-                'odom_timeout': settings.odom_timeout,
-                'cmd_vel_stamped': True,
-            },
-            env=env,
-            log_dir=log_dir,
-        )
+        if stages:
+            controller = _start_instrumented(
+                controller_parameters, env, log_dir, stage_paths['controller'], variant
+            )
+        else:
+            controller = NodeProcess.start(
+                'hrbr_controller', controller_parameters, env=env, log_dir=log_dir
+            )
         nodes.append(controller)
-        echo = _start_echo(env, log_dir)
+        echo = _start_echo(
+            {**env, 'HRBR_STAGES_OUT': str(stage_paths['echo'])} if stages else env, log_dir
+        )
         nodes.append(echo)
         controller.wait_for('law ', timeout_s=60.0)
         echo.wait_for(ECHO_READY, timeout_s=60.0)
         probe = Probe(domain_id)
-        for target in ('echo', 'controller'):
+        for target in TARGETS:
             probe.wait_connected(target)
-            sent_sets = []
-            runs = []
-            for (label, rate, _), poses in zip(phases, pose_sets, strict=True):
-                if verbose:
-                    print(f'{target}: {label} ({len(poses)} messages)', file=sys.stderr)
-                sent, received, achieved = probe.run_phase(target, poses, rate)
-                sent_sets.append(sent)
-                runs.append((label, rate, achieved, sent, received))
+        by_target = _run_phases(
+            probe, phases, pose_sets, block_s=block_s, sustained='1khz_sustained', verbose=verbose
+        )
+        for target in TARGETS:
+            runs = by_target[target]
+            sent_sets = [sent for _, _, _, sent, _ in runs]
             if target == 'controller':
                 expected = expected_commands(pose_sets, sent_sets, settings)
             else:
                 expected = [[float(v) for v in sent] for sent in sent_sets]
             for (label, rate, achieved, sent, received), want in zip(runs, expected, strict=True):
+                if stages:
+                    index, latency = matched_latencies(sent, received, want, echo=target == 'echo')
+                    received_ns = {
+                        sent[i]: sent[i] + int(d) for i, d in zip(index, latency, strict=True)
+                    }
+                    matched[target].append((sent, received_ns))
                 results.append(
                     _phase_result(
                         target=target,
@@ -498,9 +568,102 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
             probe.close()
         for node in nodes:
             stop_process(node.process, timeout_s=5.0)
+        stage_records = {target: _read_stages(path) for target, path in stage_paths.items()}
         if temp is not None:
             temp.cleanup()
-    return _summarise(results, course=course, law=law, phase_s=phase_s, duration_s=duration_s)
+    summary = _summarise(results, course=course, law=law, phase_s=phase_s, duration_s=duration_s)
+    if stages:
+        summary['variant'] = variant
+        summary['stages'] = {
+            target: _attribute_phases(records, phases, matched[target])
+            for target, records in stage_records.items()
+            if records is not None
+        }
+    return summary
+
+
+Run = tuple[str, float, float, list[int], list[tuple[int, int, int, float]]]
+"""One phase of one node: label, rate, achieved rate, send stamps, received commands."""
+
+
+def _run_phases(
+    probe: Probe,
+    phases: Sequence[tuple[str, float, float]],
+    pose_sets: Sequence[FloatArray],
+    *,
+    block_s: float,
+    sustained: str,
+    verbose: bool,
+) -> dict[str, list[Run]]:
+    """Send each phase's poses to both nodes; return each node's phases in order.
+
+    The nodes share a machine whose load changes from second to second, so each phase except
+    ``sustained`` alternates between them in blocks of ``block_s`` (the first node of each
+    block alternates too): both see the same load, and their ratio compares like with like.
+    ``sustained`` (the drop count over a long stretch) goes to each node in one piece.
+    """
+    runs: dict[str, list[Run]] = {target: [] for target in TARGETS}
+    for (label, rate, _), poses in zip(phases, pose_sets, strict=True):
+        whole = label == sustained or block_s <= 0.0
+        block = len(poses) if whole else max(1, round(rate * block_s))
+        sent: dict[str, list[int]] = {target: [] for target in TARGETS}
+        received: dict[str, list[tuple[int, int, int, float]]] = {t: [] for t in TARGETS}
+        rates: dict[str, list[float]] = {target: [] for target in TARGETS}
+        for number, start in enumerate(range(0, len(poses), block)):
+            for target in TARGETS if whole or number % 2 == 0 else TARGETS[::-1]:
+                if verbose and start == 0:
+                    print(f'{target}: {label} ({len(poses)} messages)', file=sys.stderr)
+                got = probe.run_phase(target, poses[start : start + block], rate)
+                sent[target] += got[0]
+                received[target] += got[1]
+                rates[target].append(got[2])
+        for target in TARGETS:
+            achieved = float(np.mean(rates[target]))
+            runs[target].append((label, rate, achieved, sent[target], received[target]))
+    return runs
+
+
+def _start_instrumented(
+    parameters: dict[str, object],
+    env: dict[str, str],
+    log_dir: Path,
+    stages_path: Path,
+    variant: str,
+) -> NodeProcess:
+    """Start ``bench/controller_stages.py`` (the instrumented controller) like the node."""
+    import subprocess  # noqa: PLC0415
+
+    from hrbr_fuzzy_nav.closed_loop import NodeProcess, node_command  # noqa: PLC0415
+
+    script = Path(__file__).resolve().with_name('controller_stages.py')
+    command = [sys.executable, str(script), *node_command('hrbr_controller', parameters)[1:]]
+    env = {**env, 'HRBR_STAGES_OUT': str(stages_path), 'HRBR_STAGES_VARIANT': variant}
+    log_path = log_dir / 'hrbr_controller.log'
+    with log_path.open('wb') as log:
+        process = subprocess.Popen(
+            command, env=env, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL
+        )
+    return NodeProcess('hrbr_controller', process, log_path)
+
+
+def _read_stages(path: Path) -> dict[str, object] | None:
+    if not path.exists():
+        return None
+    records: dict[str, object] = json.loads(path.read_text(encoding='utf-8'))
+    return records
+
+
+def _attribute_phases(
+    records: dict[str, object],
+    phases: Sequence[tuple[str, float, float]],
+    matched: Sequence[tuple[list[int], dict[int, int]]],
+) -> dict[str, object]:
+    """Per phase, :func:`controller_stages.attribute` of one node's stamps."""
+    attribute = _stages_module().attribute
+    return {
+        label: attribute(records, received_ns, sent)
+        for (label, _, _), (sent, received_ns) in zip(phases, matched, strict=True)
+    }
 
 
 def _start_echo(env: dict[str, str], log_dir: Path) -> NodeProcess:
@@ -578,6 +741,12 @@ def _print_text(result: dict[str, object]) -> None:
     assert isinstance(targets, dict)  # noqa: S101
     for name, t in targets.items():
         print(f'{name}: {t["value"]} (target {t["target"]}) {"met" if t["met"] else "MISSED"}')
+    stages = result.get('stages')
+    if isinstance(stages, dict):
+        print(f'stages [us] (controller variant: {result.get("variant") or "none"}):')
+        for target, by_phase in stages.items():
+            for phase, attribution in by_phase.items():
+                print(f'  {target} {phase}: {json.dumps(attribution)}')
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -588,6 +757,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument('--course', default='course2_c')
     parser.add_argument('--law', default='hrbr_fuzzy')
     parser.add_argument('--json', action='store_true', help='print one JSON line only')
+    parser.add_argument(
+        '--stages', action='store_true', help='instrumented controller: where its time goes'
+    )
+    parser.add_argument(
+        '--block',
+        type=float,
+        default=BLOCK_S,
+        help='alternate the nodes in blocks of this many seconds (0: one node, then the other)',
+    )
+    parser.add_argument(
+        '--variant', default='', help='instrumented variants: gc_off, gc_freeze, no_diagnostics'
+    )
     parser.add_argument('--echo-node', action='store_true', help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.echo_node:
@@ -598,6 +779,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         course=args.course,
         law=args.law,
         verbose=not args.json,
+        stages=args.stages,
+        variant=args.variant,
+        block_s=args.block,
     )
     if args.json:
         print(json.dumps(result))
