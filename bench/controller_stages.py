@@ -19,11 +19,14 @@ trip into *inbound* (bench publish → node handler: DDS, wake-up, take, deseria
 
 Variants for the measurement (environment ``HRBR_STAGES_VARIANT``, comma-separated):
 ``gc_off`` (``gc.disable()`` after start-up), ``gc_freeze`` (``gc.collect(); gc.freeze()``
-after start-up), ``no_diagnostics`` (skip the diagnostics publishes).
+after start-up), ``no_diagnostics`` (skip the diagnostics publishes), ``gc_auto`` (automatic
+collection as before :func:`hrbr_fuzzy_nav.ros.spin.collect_when_idle`: neither freeze nor
+wake-timer collections, the collector left alone).
 """
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import json
 import os
@@ -132,6 +135,11 @@ def main() -> int:
     node_class.__init__ = init  # type: ignore[method-assign]
     if 'no_diagnostics' in variants:
         node_class._publish_diagnostics = no_diagnostics  # type: ignore[method-assign]
+    if 'gc_auto' in variants:
+        from hrbr_fuzzy_nav.ros import spin  # noqa: PLC0415
+
+        spin.collect_when_idle = contextlib.nullcontext  # type: ignore[assignment]
+        spin.collect_young = lambda wake: 0  # noqa: ARG005
     try:
         return controller_node.main(sys.argv)
     finally:
@@ -164,7 +172,8 @@ def attribute(
     Returns:
         p50/p99/max of each leg (``inbound``, ``compute``, ``publish``, ``outbound``,
         ``after_publish``: the rest of the handler) and of ``total``; the GC count and
-        p50/max duration per generation during the phase; for the slowest 1 % of round
+        p50/max duration per generation during the phase, and of those that ran inside a
+        handler of this node (``gc_inside_handler``); for the slowest 1 % of round
         trips the p50 of each leg and how many had a collection between send and publish.
     """
     handled = np.asarray(stages['handled'], dtype=np.int64).reshape(-1, 5)
@@ -203,6 +212,14 @@ def attribute(
             ),
         }
         for generation in range(3)
+    }
+    phase_collections = collections[in_phase]
+    inside = np.zeros(len(phase_collections), dtype=bool)
+    for entry_ns, end_ns in rows[:, [1, 4]]:
+        inside |= (phase_collections[:, 1] < end_ns) & (phase_collections[:, 2] > entry_ns)
+    result['gc_inside_handler'] = {
+        'count': int(np.count_nonzero(inside)),
+        **_pct((phase_collections[inside, 2] - phase_collections[inside, 1]) * 1e-3),
     }
     if len(rows):
         slow = legs['total'] >= np.percentile(legs['total'], 99)

@@ -34,7 +34,7 @@ Where the time goes: ``--stages`` runs the controller instrumented
 (``bench/controller_stages.py``) and has the echo node record the same stamps, and splits
 every round trip into inbound (DDS, wake-up, take), the node's work, the publish call and
 outbound, with the garbage collections of each phase; ``--variant`` tries changes of the
-controller without editing it (``gc_off``, ``gc_freeze``, ``no_diagnostics``).
+controller without editing it (``gc_off``, ``gc_freeze``, ``no_diagnostics``, ``gc_auto``).
 
 Targets: controller p99 < 2 ms at 50 Hz; no dropped message at 1 kHz for 60 s.
 
@@ -767,7 +767,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         help='alternate the nodes in blocks of this many seconds (0: one node, then the other)',
     )
     parser.add_argument(
-        '--variant', default='', help='instrumented variants: gc_off, gc_freeze, no_diagnostics'
+        '--variant',
+        default='',
+        help='instrumented variants: gc_off, gc_freeze, no_diagnostics, gc_auto',
     )
     parser.add_argument('--echo-node', action='store_true', help=argparse.SUPPRESS)
     args = parser.parse_args(argv)

@@ -132,6 +132,25 @@ def test_loop_latency_keys(tmp_path: Path) -> None:
 
 
 @pytest.mark.ros
+def test_loop_latency_stages_split_each_round_trip(tmp_path: Path) -> None:
+    result = _load('loop_latency').measure_loop_latency(
+        phase_s=0.3, duration_s=0.3, log_dir=tmp_path, stages=True, block_s=0.1
+    )
+    stages = result['stages']
+    assert set(stages) == {'echo', 'controller'}
+    for target, by_phase in stages.items():
+        assert set(by_phase) == {'50hz', '1khz', '1khz_sustained'}
+        fifty = by_phase['50hz']
+        assert fifty['messages'] >= 10, target  # 15 sent in blocks of 5, alternating
+        # The legs add up: inbound + work + publish <= total (outbound may be negative).
+        assert 0 < fifty['inbound']['p50'] < fifty['total']['max']
+        assert fifty['compute']['p50'] >= 0.0
+        assert fifty['publish']['p50'] > 0.0
+        assert {'0', '1', '2'} == set(fifty['gc'])
+        assert fifty['gc_inside_handler']['count'] >= 0
+
+
+@pytest.mark.ros
 def test_node_memory_keys() -> None:
     result = _load('node_memory').measure_node_memory(
         course='step_3m', time_limit_s=0.5, models=('kinematic',)
