@@ -147,7 +147,7 @@ def test_loop_latency_stages_split_each_round_trip(tmp_path: Path) -> None:
         assert fifty['compute']['p50'] >= 0.0
         assert fifty['publish']['p50'] > 0.0
         assert {'0', '1', '2'} == set(fifty['gc'])
-        assert fifty['gc_inside_handler']['count'] >= 0
+        assert {'count', 'p50', 'max'} <= set(fifty['gc_inside_handler'])
 
 
 @pytest.mark.ros
