@@ -57,6 +57,7 @@ setup(
         'test': [
             'pytest>=8',
             'pytest-cov>=5',
+            'coverage>=7.10.3',  # [tool.coverage.run] patch = ['subprocess']: the ROS nodes
             'pytest-timeout>=2.3',
             'hypothesis>=6.100',
             'ruff>=0.6',
