@@ -193,6 +193,7 @@ def run_closed_loop(
     lookahead_distance: float = 0.5,
     far_point_k: float = 0.95,
     delay_s: float | None = None,
+    vehicle_config: Path | None = None,
     odom_rate_hz: float = 50.0,
     time_limit_s: float = 0.0,
     timeout_s: float = 1800.0,
@@ -215,6 +216,8 @@ def run_closed_loop(
         lookahead_distance: pure pursuit lookahead [m].
         far_point_k: far point factor [1].
         delay_s: the simulator's command delay [s]; the vehicle config's if None.
+        vehicle_config: the simulator's vehicle config or preset (e.g.
+            ``config/kinematic_real.yaml``); the shipped one for the model if None.
         odom_rate_hz: odometry rate of the simulator [Hz].
         time_limit_s: the evaluator stops after this much odometry time; 0 = none [s].
         timeout_s: wall-clock limit of the whole run [s].
@@ -241,6 +244,7 @@ def run_closed_loop(
             'lockstep': lockstep,
             'real_time_factor': real_time_factor,
             'delay': -1.0 if delay_s is None else delay_s,
+            'vehicle_config': '' if vehicle_config is None else str(vehicle_config.resolve()),
             'odom_rate': odom_rate_hz,
             'wait_for_subscribers': 2,
         },

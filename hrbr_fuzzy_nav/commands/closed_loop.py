@@ -64,6 +64,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='command delay [s] (default: the vehicle config, 0.075)',
     )
     parser.add_argument(
+        '--vehicle-config',
+        type=Path,
+        default=None,
+        help="simulator vehicle config or preset (e.g. config/kinematic_real.yaml with "
+        '--model kinematic; default: the shipped one for the model)',
+    )
+    parser.add_argument(
         '--out',
         type=Path,
         default=None,
@@ -116,6 +123,10 @@ def check_arguments(args: argparse.Namespace) -> None:
     if args.out is not None:
         check_output_dir(args.out, '--out')
     load_course(args.course)
+    if args.vehicle_config is not None:
+        from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415 - checks the file up front
+
+        make_vehicle(args.model, config_path=args.vehicle_config)
 
 
 def closed_loop_command(args: argparse.Namespace) -> int:
@@ -142,6 +153,7 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             domain_id=args.domain_id,
             speed_mps=args.speed,
             delay_s=args.delay,
+            vehicle_config=args.vehicle_config,
             timeout_s=args.timeout,
             plot=args.plot is not None,
             log=None if args.json else sys.stderr,

@@ -1,6 +1,12 @@
-"""``hrbr-nav sim calibrate``: fit the kinematic model to the dynamic one or to a bag (issue 3 §1).
+"""``hrbr-nav sim calibrate|validate|report``: fit the vehicle models (issue 3 §1, issue 10).
 
-Prints the fitted parameters and the RMS residuals before (the starting parameters: the
+``sim calibrate`` without ``--from-runs`` fits the kinematic model to the dynamic one or to a bag
+(step commands). ``sim calibrate --from-runs RUNS.yaml --model M`` fits model M closed loop to
+real runs (:mod:`sim_jackal.calibration.fit`) and writes a preset; ``sim validate`` predicts
+real runs with a vehicle config and prints predicted vs real; ``sim report`` writes
+``docs/sim_to_real.md`` (:mod:`hrbr_fuzzy_nav.commands.sim_report`).
+
+For the step fit it prints the fitted parameters and the RMS residuals before (the starting parameters: the
 built-in :class:`~sim_jackal.kinematic.KinematicParams` defaults, or ``--initial``) and after,
 and writes a kinematic config file that :func:`sim_jackal.vehicles.make_vehicle` loads. It never
 overwrites a file without ``--force``. Bad input (a missing or unusable bag, a bad config, an
@@ -17,9 +23,18 @@ from typing import TYPE_CHECKING
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
-    from sim_jackal.calibrate import CalibrationResult
+    from sim_jackal.calibration.fit import ClosedLoopFit
+    from sim_jackal.calibration.protocol import CalibrationResult
+    from sim_jackal.calibration.validate import VehicleParams
 
-__all__ = ['calibrate_command', 'format_calibration', 'register']
+__all__ = [
+    'calibrate_command',
+    'calibrate_runs_command',
+    'format_calibration',
+    'format_fit',
+    'register',
+    'validate_command',
+]
 
 DEFAULT_OUTPUT = Path('config/kinematic_calibrated.yaml')
 
@@ -76,13 +91,66 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='kinematic config to start from; its limits and dt_s are kept (default: built-in '
         'defaults)',
     )
+    calibrate.add_argument(
+        '--from-runs',
+        type=Path,
+        default=None,
+        metavar='RUNS.yaml',
+        help='fit --model closed loop to the real runs of this manifest (docs/sim_to_real.md)',
+    )
+    calibrate.add_argument(
+        '--model',
+        choices=('kinematic', 'dynamic'),
+        default=None,
+        help='with --from-runs: the model to fit (default kinematic)',
+    )
+    calibrate.add_argument(
+        '--max-evaluations',
+        type=int,
+        default=None,
+        help='with --from-runs: evaluation budget of the local stage (default 30)',
+    )
+    calibrate.add_argument(
+        '--no-global',
+        action='store_true',
+        help='with --from-runs: skip the differential-evolution stage (start from --initial)',
+    )
     calibrate.add_argument('--json', action='store_true', help='print one JSON object')
     calibrate.set_defaults(handler=calibrate_command)
+
+    validate = commands.add_parser(
+        'validate',
+        help='predict real runs with a vehicle model and compare',
+        description=(
+            'For each run of the manifest, drive the same law on the same course with the '
+            'model (closed loop, starting where the real run started) and print predicted vs '
+            'real RMSE, max error and CCT with ratios, and the RMS distance between the paths.'
+        ),
+    )
+    validate.add_argument('--runs', type=Path, required=True, metavar='RUNS.yaml')
+    validate.add_argument('--model', choices=('kinematic', 'dynamic'), default='kinematic')
+    validate.add_argument(
+        '--vehicle-config',
+        type=Path,
+        default=None,
+        help='vehicle config or preset (default: the shipped one for the model)',
+    )
+    validate.add_argument('--json', action='store_true', help='print one JSON object per run')
+    validate.add_argument(
+        '--plot',
+        type=Path,
+        default=None,
+        help='PNG: real and simulated paths over the course, and e against distance',
+    )
+    validate.set_defaults(handler=validate_command)
+    from hrbr_fuzzy_nav.commands import sim_report  # noqa: PLC0415 - its own module
+
+    sim_report.register(commands)
 
 
 def format_calibration(result: CalibrationResult) -> str:
     """Format the fitted parameters and the residuals before/after as aligned text lines."""
-    from sim_jackal.calibrate import FIT_FIELDS  # noqa: PLC0415 - lazy import
+    from sim_jackal.calibration.protocol import FIT_FIELDS  # noqa: PLC0415 - lazy import
 
     lines = [f'calibrated against the {result.source}, {result.n_samples} samples']
     lines.append(f'  {"parameter":24s} {"initial":>10s} {"fitted":>10s}')
@@ -102,9 +170,14 @@ def format_calibration(result: CalibrationResult) -> str:
 
 def calibrate_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim calibrate``."""
-    from sim_jackal import calibrate  # noqa: PLC0415 - lazy import
+    from sim_jackal.calibration import protocol as calibrate  # noqa: PLC0415 - lazy import
     from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415
 
+    if args.from_runs is not None:
+        return calibrate_runs_command(args)
+    if args.model is not None or args.max_evaluations is not None or args.no_global:
+        msg = '--model: --model, --max-evaluations and --no-global apply to --from-runs'
+        raise InputError(msg)
     output: Path = args.output
     if output.exists() and not args.force:
         msg = f'{output}: exists already; give --force to overwrite it'
@@ -152,4 +225,155 @@ def calibrate_command(args: argparse.Namespace) -> int:
     else:
         print(format_calibration(result))
         print(f'wrote {output}')
+    return 0
+
+
+def _check_output(output: Path, *, force: bool) -> None:
+    if output.exists() and not force:
+        msg = f'{output}: exists already; give --force to overwrite it'
+        raise InputError(msg)
+    if output.is_dir():
+        msg = f'{output}: -o: is a directory, not a file'
+        raise InputError(msg)
+    if not output.parent.is_dir():
+        msg = f'{output}: directory {output.parent} does not exist (choose another -o)'
+        raise InputError(msg)
+
+
+def _write(output: Path, text: str, *, force: bool) -> None:
+    try:
+        with output.open('w' if force else 'x', encoding='utf-8') as stream:
+            stream.write(text)
+    except FileExistsError:
+        msg = f'{output}: exists already; give --force to overwrite it'
+        raise InputError(msg) from None
+    except OSError as err:
+        msg = f'{output}: cannot write: {err}'
+        raise InputError(msg) from None
+
+
+def format_fit(fit: ClosedLoopFit) -> str:
+    """The fitted values ± 1σ, bounds and residuals of a closed-loop fit, as text lines."""
+    lines = [
+        f'{fit.model} model fitted closed loop to {", ".join(fit.run_names)} '
+        f'({fit.evaluations} closed-loop evaluations, {fit.wall_time_s:.0f} s)',
+        f'  time base: {fit.time_base}',
+        f'  {"parameter":22s} {"value":>9s} {"± 1σ":>8s}  bounds',
+    ]
+    for item in fit.values:
+        p = item.parameter
+        lines.append(
+            f'  {p.name:22s} {item.value:9.4f} {item.sigma:8.4f}  '
+            f'[{p.lower:g}, {p.upper:g}] {p.unit}'
+        )
+    for name, res in fit.residuals().items():
+        lines.append(
+            f'  residual {name}: e(s) RMS {res["profile_rms_m"]:.4f} m, path length '
+            f'{100.0 * res["path_length_error"]:+.3f} %'
+        )
+    return '\n'.join(lines)
+
+
+def calibrate_runs_command(args: argparse.Namespace) -> int:
+    """Run ``hrbr-nav sim calibrate --from-runs RUNS.yaml --model M -o OUT.yaml``."""
+    import shlex  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+
+    from sim_jackal.calibration.fit import fit_runs  # noqa: PLC0415 - lazy import
+    from sim_jackal.calibration.presets import preset_text  # noqa: PLC0415
+    from sim_jackal.calibration.runs import load_runs  # noqa: PLC0415
+
+    if args.quick or args.from_bag is not None:
+        msg = '--from-runs: --quick and --from-bag apply to the step fit, not to --from-runs'
+        raise InputError(msg)
+    if args.max_evaluations is not None and args.max_evaluations < 1:
+        msg = f'--max-evaluations: must be >= 1, got {args.max_evaluations}'
+        raise InputError(msg)
+    model = args.model or 'kinematic'
+    output: Path = args.output
+    if output == DEFAULT_OUTPUT:
+        msg = '-o: give the preset file to write (e.g. -o config/kinematic_real.yaml)'
+        raise InputError(msg)
+    _check_output(output, force=args.force)
+    runs = load_runs(args.from_runs)
+    start = None
+    if args.initial is not None:
+        start = _load_params(model, args.initial)
+    elif args.vehicle_config is not None:
+        start = _load_params(model, args.vehicle_config)
+    for run in runs:
+        print(run.describe(), file=sys.stderr)
+    fit = fit_runs(
+        runs,
+        model=model,
+        start=start,
+        global_stage=False if args.no_global else None,
+        max_evaluations=args.max_evaluations or 30,
+    )
+    command = 'hrbr-nav ' + shlex.join(['sim', 'calibrate', *_argv_tail(args)])
+    import os  # noqa: PLC0415
+
+    bags = [os.path.normpath(run.entry.bag) for run in runs]
+    text = preset_text(fit, command=command, runs=bags)
+    _write(output, text, force=args.force)
+    if args.json:
+        print(json.dumps({**fit.to_dict(), 'output': str(output)}, sort_keys=True))
+    else:
+        print(format_fit(fit))
+        print(f'wrote {output}')
+    return 0
+
+
+def _argv_tail(args: argparse.Namespace) -> list[str]:
+    tail = ['--from-runs', str(args.from_runs), '--model', args.model or 'kinematic']
+    tail += ['-o', str(args.output)]
+    if args.max_evaluations is not None:
+        tail += ['--max-evaluations', str(args.max_evaluations)]
+    if args.no_global:
+        tail.append('--no-global')
+    if args.initial is not None:
+        tail += ['--initial', str(args.initial)]
+    return tail
+
+
+def _load_params(model: str, path: Path) -> VehicleParams:
+    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415
+    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
+    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
+
+    if model == 'dynamic':
+        return load_jackal_params(path)
+    vehicle = make_vehicle('kinematic', config_path=path)
+    assert isinstance(vehicle, KinematicJackal)  # noqa: S101 - make_vehicle's contract
+    return vehicle.params
+
+
+def validate_command(args: argparse.Namespace) -> int:
+    """Run ``hrbr-nav sim validate``."""
+    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
+    from sim_jackal.calibration.runs import load_runs  # noqa: PLC0415 - lazy import
+    from sim_jackal.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
+    from sim_jackal.vehicles import default_config_path  # noqa: PLC0415
+
+    if args.plot is not None:
+        check_output_file(args.plot, '--plot')
+    config = args.vehicle_config or default_config_path(args.model)
+    params = _load_params(args.model, config)
+    runs = load_runs(args.runs)
+    label = f'{args.model} ({Path(config).name})'
+    comparisons = [compare_run(run, params, label=label) for run in runs]
+    rows = [c.metrics() for c in comparisons]
+    if args.json:
+        for run, row in zip(runs, rows, strict=True):
+            print(json.dumps({**row, 'kind_reason': run.kind_reason}, sort_keys=True))
+    else:
+        for run in runs:
+            print(run.describe())
+        print(comparison_table(rows, markdown=False))
+    if args.plot is not None:
+        from sim_jackal.calibration.figures import plot_comparisons  # noqa: PLC0415
+
+        plot_comparisons(comparisons, args.plot, title=f'{label} vs the real runs')
+        if not args.json:
+            print(f'wrote {args.plot}')
     return 0

@@ -110,14 +110,19 @@ class _PoseWithCovariance(Protocol):
     pose: _Pose
 
 
-class _Odometry(Protocol):
-    header: _Header
-    pose: _PoseWithCovariance
-
-
 class _Twist(Protocol):
     linear: _Vector3
     angular: _Vector3
+
+
+class _TwistWithCovariance(Protocol):
+    twist: _Twist
+
+
+class _Odometry(Protocol):
+    header: _Header
+    pose: _PoseWithCovariance
+    twist: _TwistWithCovariance
 
 
 class _TwistStamped(Protocol):
@@ -142,6 +147,8 @@ class BagData:
         bytes_read: bytes of storage read up to the last complete record.
         bytes_total: size of the storage file(s).
         warnings: one line per problem found (incomplete recording, dropped messages, ...).
+        odom_linear_vel: the odometry's twist ``linear.x`` per trajectory sample [m/s].
+        odom_angular_vel: the odometry's twist ``angular.z`` per trajectory sample [rad/s].
     """
 
     path: Path
@@ -156,6 +163,8 @@ class BagData:
     bytes_read: int
     bytes_total: int
     warnings: tuple[str, ...] = ()
+    odom_linear_vel: FloatArray | None = None
+    odom_angular_vel: FloatArray | None = None
 
     def summary(self) -> dict[str, object]:
         """Return the JSON-ready description of the bag (no arrays)."""
@@ -214,7 +223,7 @@ def read_bag(
     try:
         odom = _choose_odom_topic(bag_path, raw.topics, odom_topic)
         cmd, cmd_warnings = _choose_cmd_topic(bag_path, raw.topics, cmd_topic)
-        trajectory, time_source, odom_warnings, odom_log_s = _decode_odometry(
+        trajectory, time_source, odom_warnings, odom_log_s, twist = _decode_odometry(
             bag_path, odom, raw.messages
         )
     except BagInputError as err:
@@ -248,6 +257,8 @@ def read_bag(
         bytes_read=raw.bytes_read,
         bytes_total=raw.bytes_total,
         warnings=tuple(warnings),
+        odom_linear_vel=twist[:, 0],
+        odom_angular_vel=twist[:, 1],
     )
 
 
@@ -686,11 +697,12 @@ def _seconds(stamps_ns: Sequence[int]) -> FloatArray:
 
 def _decode_odometry(
     path: Path, topic: str, messages: Sequence[tuple[str, int, bytes]]
-) -> tuple[Trajectory, Literal['header', 'log'], list[str], FloatArray]:
-    """Odometry messages → Trajectory (and each kept sample's log time [s])."""
+) -> tuple[Trajectory, Literal['header', 'log'], list[str], FloatArray, FloatArray]:
+    """Odometry messages → Trajectory, each kept sample's log time [s] and twist (v, ω)."""
     header_ns: list[int] = []
     log_ns: list[int] = []
     values: list[tuple[float, float, float, float, float, float]] = []
+    twists: list[tuple[float, float]] = []
     n_dropped = 0
     index = 0
     for msg_topic, log_time, data in messages:
@@ -713,6 +725,8 @@ def _decode_odometry(
             n_dropped += 1
             continue
         values.append(row)
+        twist = odom.twist.twist
+        twists.append((float(twist.linear.x), float(twist.angular.z)))
         header_ns.append(_stamp_ns(odom.header))
         log_ns.append(log_time)
     warnings = []
@@ -739,7 +753,8 @@ def _decode_odometry(
         y_m=np.ascontiguousarray(table[:, 1]),
         yaw_rad=quaternion_to_yaw(table[:, 2], table[:, 3], table[:, 4], table[:, 5]),
     )
-    return trajectory, time_source, warnings, _seconds([log_ns[k] for k in keep])
+    twist_table = np.asarray([twists[k] for k in keep], dtype=np.float64).reshape(-1, 2)
+    return trajectory, time_source, warnings, _seconds([log_ns[k] for k in keep]), twist_table
 
 
 def _in_time_order(stamps_ns: Sequence[int]) -> tuple[list[int], int]:

@@ -332,7 +332,8 @@ def params_from_mapping(data: Mapping[str, object], *, source: Path) -> JackalPa
 def load_jackal_params(path: Path | str) -> JackalParams:
     """Read a vehicle configuration such as ``config/jackal.yaml``.
 
-    The file is a YAML mapping with one key per :class:`JackalParams` field (all required).
+    The file is a YAML mapping with one key per :class:`JackalParams` field (all required),
+    and optionally a ``calibration`` mapping (the record of a fit), which is skipped.
 
     Args:
         path: the YAML file.
@@ -363,4 +364,7 @@ def load_jackal_params(path: Path | str) -> JackalParams:
     if not isinstance(data, dict) or not all(isinstance(key, str) for key in data):
         msg = f'{path}: the vehicle configuration must be a mapping of field names to values'
         raise SimConfigError(msg)
+    # A calibrated preset (config/jackal_real.yaml) carries the record of its fit under
+    # ``calibration``; it describes the values, it is not one.
+    data = {key: value for key, value in data.items() if key != 'calibration'}
     return params_from_mapping(data, source=path)

@@ -1,4 +1,4 @@
-"""Tests of the kinematic-model calibration (sim_jackal/calibrate.py) and ``hrbr-nav sim``."""
+"""Tests of the kinematic-model calibration (sim_jackal/calibration/protocol.py) and ``hrbr-nav sim``."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from rosbags.typesys import Stores, get_typestore
 
 from hrbr_fuzzy_nav.cli import main
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
-from sim_jackal.calibrate import (
+from sim_jackal.calibration.protocol import (
     FIT_FIELDS,
     QUICK_PROTOCOL,
     CommandSchedule,
@@ -33,7 +33,7 @@ from sim_jackal.vehicles import make_vehicle
 if TYPE_CHECKING:
     from pathlib import Path
 
-    from sim_jackal.calibrate import CalibrationResult, Recording
+    from sim_jackal.calibration.protocol import CalibrationResult, Recording
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 ODOMETRY = 'nav_msgs/msg/Odometry'

@@ -1,4 +1,4 @@
-"""Fit the kinematic Jackal to the dynamic one, or to a bag of a real robot (issue 3 §1).
+"""The step-command protocol: fit the kinematic Jackal to the dynamic one or to a bag (issue 3 §1).
 
 The kinematic model (:mod:`sim_jackal.kinematic`) has five free parameters in either of its
 modes (:func:`fitted_fields`): the command delay d, the time constants τ_v, τ_ω of its
@@ -25,9 +25,9 @@ with s_v, s_ω the RMS of the plant's recorded v and ω (so that neither channel
 units) and N the number of samples. v_kin, ω_kin are the response of
 :class:`~sim_jackal.kinematic.KinematicJackal` itself to the same commands: no second copy of
 its equations. Minimiser: a scan of the delay over [0, 0.3] s in 10 ms steps (other parameters
-at their starting values) to start near the global minimum, then Levenberg–Marquardt with a
-central-difference Jacobian and the parameters clipped to their bounds (numpy only; five
-parameters and a residual that is smooth away from the rim clamp's kink do not need scipy).
+at their starting values) to start near the global minimum, then
+:func:`scipy.optimize.least_squares` (trust-region reflective within the bounds, central
+differences).
 
 From a bag (:func:`calibrate_from_bag`): the body speed and yaw rate are derived from the
 odometry poses by finite differences over each sample interval, v = (Δx cos θ̄ + Δy sin θ̄)/Δt,
@@ -96,7 +96,6 @@ FIT_FIELDS: tuple[str, ...] = tuple(FIT_BOUNDS)
 """The fields a fit may adjust (both modes); :func:`fitted_fields` gives one mode's five."""
 _UNUSED_IN_WHEEL_MODE = 'turn_gain'
 _UNUSED_IN_UNICYCLE_MODE = 'effective_half_track_m'
-_FD_STEP = 1e-6
 _DELAY_SCAN_S = np.arange(0.0, 0.3001, 0.01)
 _MIN_SAMPLES = 10
 
@@ -216,7 +215,7 @@ class CalibrationResult:
         initial_rms_omega_radps: the same with ``initial_params`` [rad/s].
         source: what was fitted (the dynamic model and protocol, or the bag path).
         n_samples: samples in the fit.
-        iterations: Levenberg–Marquardt iterations run.
+        iterations: function evaluations of the least-squares stage.
         plant: the plant's response that was fitted.
         fitted: the fitted kinematic model's response (same samples).
     """
@@ -447,13 +446,18 @@ def _minimise(
     lower: FloatArray,
     upper: FloatArray,
 ) -> tuple[FloatArray, int]:
-    """Minimise ‖residual‖² within [lower, upper]: delay scan, then Levenberg–Marquardt.
+    """Minimise ‖residual‖² within [lower, upper]: a delay scan, then scipy's least_squares.
 
-    The delay is the first entry of the parameter vector.
+    The delay is the first entry of the parameter vector. The scan starts the local stage near
+    the global minimum; :func:`scipy.optimize.least_squares` (trust-region reflective, bounded,
+    central differences: a one-sided difference at a kink such as a gain whose target sits on a
+    rim limit would see a zero slope) finishes.
 
     Returns:
-        The best parameter vector and the number of Levenberg–Marquardt iterations.
+        The best parameter vector and the number of function evaluations of the local stage.
     """
+    from scipy.optimize import least_squares  # noqa: PLC0415 - scipy is heavy to import
+
     best = start.copy()
     best_r = residual(best)
     best_cost = float(best_r @ best_r)
@@ -463,40 +467,20 @@ def _minimise(
         r = residual(trial)
         cost = float(r @ r)
         if cost < best_cost:
-            best, best_r, best_cost = trial, r, cost
-    vector, r, cost = best, best_r, best_cost
-    damping = 1e-3
-    iterations = 0
-    for iterations in range(1, max_iterations + 1):  # noqa: B007 - reported after the loop
-        jac = np.empty((r.size, vector.size))
-        for col in range(vector.size):
-            # Central differences, one-sided at a bound: a one-sided difference taken at a kink
-            # (a gain whose target sits exactly on a limit) would see a zero slope and stick.
-            up, down = vector.copy(), vector.copy()
-            up[col] = min(vector[col] + _FD_STEP, upper[col])
-            down[col] = max(vector[col] - _FD_STEP, lower[col])
-            jac[:, col] = (residual(up) - residual(down)) / (up[col] - down[col])
-        normal = jac.T @ jac
-        gradient = jac.T @ r
-        improved = False
-        while damping < 1e10:
-            lhs = normal + damping * np.diag(np.maximum(np.diag(normal), 1e-12))
-            trial = np.clip(vector - np.linalg.solve(lhs, gradient), lower, upper)
-            trial_r = residual(trial)
-            trial_cost = float(trial_r @ trial_r)
-            if trial_cost < cost:
-                improved = True
-                break
-            damping *= 4.0
-        if not improved:
-            break
-        shrink = cost - trial_cost
-        moved = float(np.max(np.abs(trial - vector)))
-        vector, r, cost = trial, trial_r, trial_cost
-        damping = max(damping / 3.0, 1e-9)
-        if shrink <= 1e-12 * max(cost, 1e-30) or moved < 1e-10:
-            break
-    return vector, iterations
+            best, best_cost = trial, cost
+    result = least_squares(
+        residual,
+        np.clip(best, lower, upper),
+        bounds=(lower, upper),
+        method='trf',
+        jac='3-point',
+        x_scale='jac',
+        xtol=1e-12,
+        ftol=1e-12,
+        gtol=1e-12,
+        max_nfev=max_iterations * (2 * best.size + 1),
+    )
+    return np.asarray(result.x, dtype=np.float64), int(result.nfev)
 
 
 def fit_kinematic(
@@ -522,7 +506,7 @@ def fit_kinematic(
             defaults if None.
         from_poses: compare pose-differenced rates (bags) instead of sampled velocities.
         source: a description for the result.
-        max_iterations: Levenberg–Marquardt iteration limit.
+        max_iterations: iteration limit (evaluations ÷ (2 × parameters + 1)).
 
     Returns:
         The fitted parameters with the residuals before and after.

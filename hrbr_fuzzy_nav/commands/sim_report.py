@@ -1,0 +1,323 @@
+"""``hrbr-nav sim report``: write ``docs/sim_to_real.md`` from the real runs and the presets.
+
+One command regenerates the whole page: every model (the default dynamic and kinematic models,
+the two presets, the paper's simulation from :mod:`hrbr_fuzzy_nav.paper`) predicts the real runs
+of the manifest (:func:`sim_jackal.calibration.validate.compare_run`), the fitted values with
+their uncertainties are read from the presets' ``calibration`` records, the kinematic model is
+refitted leaving each run out in turn and predicts the run left out, and one figure shows the
+paths and e(s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import yaml
+
+from hrbr_fuzzy_nav.errors import InputError
+
+if TYPE_CHECKING:
+    from sim_jackal.calibration.runs import RealRun
+    from sim_jackal.calibration.validate import Comparison
+
+__all__ = ['register', 'report_command']
+
+DEFAULT_RUNS = Path('config/real_runs_course_c.yaml')
+DEFAULT_KINEMATIC = Path('config/kinematic_real.yaml')
+DEFAULT_DYNAMIC = Path('config/jackal_real.yaml')
+
+
+def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``sim report`` to the ``hrbr-nav sim`` parser."""
+    parser = commands.add_parser(
+        'report',
+        help='write docs/sim_to_real.md: every model against the real runs',
+        description=(
+            'Predict the manifest runs with the default models and the presets, read the '
+            'fitted values, refit leaving each run out, and write the Markdown page and figure.'
+        ),
+    )
+    parser.add_argument('--runs', type=Path, default=DEFAULT_RUNS, metavar='RUNS.yaml')
+    parser.add_argument('--kinematic-preset', type=Path, default=DEFAULT_KINEMATIC)
+    parser.add_argument('--dynamic-preset', type=Path, default=DEFAULT_DYNAMIC)
+    parser.add_argument('--docs', type=Path, default=Path('docs/sim_to_real.md'))
+    parser.add_argument(
+        '--figure',
+        type=Path,
+        default=Path('docs/figures/sim_to_real.png'),
+        help='the figure (linked from the page relative to it)',
+    )
+    parser.add_argument(
+        '--loo-evaluations',
+        type=int,
+        default=20,
+        help='evaluation budget of each leave-one-run-out kinematic fit',
+    )
+    parser.set_defaults(handler=report_command)
+
+
+def _calibration(path: Path) -> dict[str, object]:
+    try:
+        data = yaml.safe_load(path.read_text(encoding='utf-8'))
+    except (OSError, yaml.YAMLError) as err:
+        msg = f'{path}: calibration: cannot read the preset: {err}'
+        raise InputError(msg) from None
+    record = data.get('calibration') if isinstance(data, dict) else None
+    if not isinstance(record, dict):
+        msg = f'{path}: calibration: missing (not a preset written by sim calibrate)'
+        raise InputError(msg)
+    return record
+
+
+def _fitted_rows(label: str, record: dict[str, object]) -> list[str]:
+    fitted = record.get('fitted', {})
+    assert isinstance(fitted, dict)  # noqa: S101 - written by preset_text
+    rows = []
+    for name, item in fitted.items():
+        sigma = item['sigma']
+        sigma_text = '—' if sigma is None else f'{sigma:.4f}'
+        low, high = item['bounds']
+        rows.append(
+            f'| {label} | `{name}` | {item["value"]:.4f} | {sigma_text} | [{low:g}, {high:g}] '
+            f'{item["unit"]} | {item["meaning"]} |'
+        )
+    return rows
+
+
+def _paper_rows(runs: tuple[RealRun, ...]) -> list[dict[str, float | str | bool]]:
+    from hrbr_fuzzy_nav.paper import COURSE_NUMBERS, TABLE_10  # noqa: PLC0415
+
+    rows: list[dict[str, float | str | bool]] = []
+    for run in runs:
+        number = COURSE_NUMBERS.get(run.course.name)
+        if number is None:
+            continue
+        paper = TABLE_10[number, 'sim'][run.law]
+        real = run.score
+        cct = paper.cct_s if paper.cct_s is not None else math.nan
+        rows.append(
+            {
+                'model': "paper's simulation (Table 10)",
+                'run': run.name,
+                'law': run.law,
+                'rmse_real_m': real.rmse_m,
+                'rmse_sim_m': paper.rmse_m,
+                'rmse_ratio': paper.rmse_m / real.rmse_m,
+                'max_error_real_m': real.max_error_m,
+                'max_error_sim_m': paper.max_error_m,
+                'max_error_ratio': paper.max_error_m / real.max_error_m,
+                'cct_real_s': real.cct_s,
+                'cct_sim_s': cct,
+                'cct_ratio': cct / real.cct_s,
+                'path_rms_m': math.nan,
+            }
+        )
+    return rows
+
+
+def report_command(args: argparse.Namespace) -> int:  # noqa: PLR0915 - one page, top to bottom
+    """Run ``hrbr-nav sim report``."""
+    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
+    from sim_jackal.calibration.figures import plot_comparisons  # noqa: PLC0415
+    from sim_jackal.calibration.fit import fit_runs  # noqa: PLC0415
+    from sim_jackal.calibration.runs import load_runs  # noqa: PLC0415
+    from sim_jackal.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
+    from sim_jackal.dynamic.params import JackalParams, load_jackal_params  # noqa: PLC0415
+    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
+    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
+
+    check_output_file(args.docs, '--docs')
+    check_output_file(args.figure, '--figure', make_parents=True)
+    kin_record = _calibration(args.kinematic_preset)
+    dyn_record = _calibration(args.dynamic_preset)
+    runs = load_runs(args.runs)
+    kin_default = make_vehicle('kinematic')
+    kin_preset = make_vehicle('kinematic', config_path=args.kinematic_preset)
+    assert isinstance(kin_default, KinematicJackal)  # noqa: S101
+    assert isinstance(kin_preset, KinematicJackal)  # noqa: S101
+    models = (
+        ('dynamic, default (config/jackal.yaml)', JackalParams()),
+        ('kinematic, default (config/kinematic.yaml)', kin_default.params),
+        ('dynamic preset (config/jackal_real.yaml)', load_jackal_params(args.dynamic_preset)),
+        ('kinematic preset (config/kinematic_real.yaml)', kin_preset.params),
+    )
+    comparisons: list[Comparison] = []
+    for label, params in models:
+        comparisons.extend(compare_run(run, params, label=label) for run in runs)
+    rows = [c.metrics() for c in comparisons] + _paper_rows(runs)
+    loo: list[tuple[str, Comparison, dict[str, object]]] = []
+    for k, held_out in enumerate(runs):
+        rest = [run for j, run in enumerate(runs) if j != k]
+        if not rest:
+            break
+        fit = fit_runs(
+            rest,
+            model='kinematic',
+            start=kin_preset.params,
+            global_stage=False,
+            max_evaluations=args.loo_evaluations,
+        )
+        names = ', '.join(run.name for run in rest)
+        prediction = compare_run(held_out, fit.params, label=f'kinematic fitted on {names}')
+        loo.append((names, prediction, {v.parameter.name: v for v in fit.values}))
+    args.figure.parent.mkdir(parents=True, exist_ok=True)
+    shown = [c for c in comparisons if 'preset' in c.model_label or 'dynamic, default' in c.model_label]
+    plot_comparisons(shown, args.figure, title='Course C: real Jackal runs and the models')
+    text = _page(args, runs, rows, kin_record, dyn_record, loo, comparisons)
+    args.docs.write_text(text, encoding='utf-8')
+    print(comparison_table(rows, markdown=False))
+    print(f'wrote {args.docs} and {args.figure}')
+    return 0
+
+
+def _target_lines(comparisons: list[Comparison]) -> list[str]:
+    lines = []
+    for label, rmse_tol in (('kinematic preset', 0.10), ('dynamic preset', 0.20)):
+        for c in comparisons:
+            if not c.model_label.startswith(label):
+                continue
+            m = c.metrics()
+            rmse_off = abs(float(m['rmse_ratio']) - 1.0)
+            cct_off = abs(float(m['cct_ratio']) - 1.0)
+            ok_rmse = 'met' if rmse_off <= rmse_tol else '**missed**'
+            cct_note = ''
+            if label == 'kinematic preset':
+                ok_cct = 'met' if cct_off <= 0.005 else '**missed**'
+                cct_note = f'; CCT off by {100 * cct_off:.2f} % (target 0.5 %: {ok_cct})'
+            lines.append(
+                f'- {label}, {c.run.name}: RMSE off by {100 * rmse_off:.1f} % '
+                f'(target {100 * rmse_tol:.0f} %: {ok_rmse}){cct_note}'
+            )
+    return lines
+
+
+def _page(  # noqa: PLR0913, PLR0915 - the page's parts
+    args: argparse.Namespace,
+    runs: tuple[RealRun, ...],
+    rows: list[dict[str, float | str | bool]],
+    kin_record: dict[str, object],
+    dyn_record: dict[str, object],
+    loo: list[tuple[str, Comparison, dict[str, object]]],
+    comparisons: list[Comparison],
+) -> str:
+    from sim_jackal.calibration.validate import comparison_table  # noqa: PLC0415
+
+    kin_fit = kin_record['fitted']
+    assert isinstance(kin_fit, dict)  # noqa: S101
+    gain = kin_fit['speed_gain']
+    delay = kin_fit['delay_s']
+    speed = gain['value'] * runs[0].speed_mps
+    speed_sigma = (gain['sigma'] or math.nan) * runs[0].speed_mps
+    figure = Path(args.figure)
+    try:
+        figure_link = figure.relative_to(args.docs.parent)
+    except ValueError:
+        figure_link = figure
+    out = [
+        '# Sim-to-real: the models against the real Jackal runs',
+        '',
+        f'Generated by `hrbr-nav sim report --runs {args.runs}` (do not edit by hand). Fit: '
+        '`hrbr-nav sim calibrate --from-runs` (`sim_jackal/calibration/fit.py`); comparison: '
+        '`hrbr-nav sim validate` (`sim_jackal/calibration/validate.py`).',
+        '',
+        '## The runs',
+        '',
+        '| run | law | kind | distinct poses / samples | step between new poses |',
+        '|---|---|---|---|---|',
+    ]
+    for run in runs:
+        out.append(
+            f'| {run.name} | {run.law} | {run.kind}: {run.kind_reason} | {run.x_m.size} / '
+            f'{run.n_samples} | {run.pose_step_m:.4f} m (IQR {100 * run.pose_step_spread:.1f} %) |'
+        )
+    step = float(sum(run.pose_step_m for run in runs) / len(runs))
+    out += [
+        '',
+        'The distance between consecutive new poses is the same everywhere on the course (IQR '
+        'about 2 % of the median, in turns as on the straights) and longer gaps are whole '
+        'multiples of it, while the number of log rows per pose varies from 1 to 20: the poses, '
+        'not the rows, come at a fixed rate, and the robot kept a constant speed (no slow-down '
+        'in turns, so no rim-speed clamp in the kinematic preset). The rate itself is not in '
+        f'the data: {step:.4f} m per pose is {step * 50:.2f} m/s at the EKF\'s usual 50 Hz, more '
+        'than a Jackal can drive, so the logger received only some of the poses. With the '
+        f'fitted speed below ({speed:.3f} m/s) the poses came every {1000 * step / speed:.1f} '
+        f'ms ({speed / step:.1f} Hz).',
+        '',
+        '## Predicted vs real',
+        '',
+        'Each model drives the run\'s law on course C from where the real run started, closed '
+        'loop at 50 Hz; the real metrics are `hrbr-nav score` on the bag (Table 10). Path RMS: '
+        'RMS distance between the real and the simulated driven paths.',
+        '',
+        comparison_table(rows, markdown=True),
+        '',
+        '### Targets (issue 10 §3, course C = the fitting data)',
+        '',
+        *_target_lines(comparisons),
+        '',
+        f'![paths and e(s)]({figure_link})',
+        '',
+        '## Fitted parameters (± 1σ)',
+        '',
+        '| preset | parameter | value | 1σ | bounds | meaning |',
+        '|---|---|---|---|---|---|',
+        *_fitted_rows('kinematic', kin_record),
+        *_fitted_rows('dynamic', dyn_record),
+        '',
+        f'Kinematic time base: {kin_record["time_base"]}. Dynamic: {dyn_record["time_base"]}.',
+        '1σ is the linearised uncertainty s²(JᵀJ)⁻¹ inflated by the autocorrelation length of '
+        'the residuals along the course '
+        f'(kinematic: {kin_record["autocorrelation_samples"]} grid samples of 0.1 m).',
+        '',
+        '## What the fit says about the robot',
+        '',
+        f'- **Slower than commanded, not turning more** — under the stated time base: the '
+        f'effective speed is {speed:.3f} ± {speed_sigma:.3f} m/s for the 2.0 m/s command '
+        f'(speed gain {gain["value"]:.3f}), close to the 1.5 m/s of the paper\'s text. From '
+        'positions alone this cannot be told apart from "2.0 m/s and turning '
+        f'{1 / gain["value"]:.2f}× more than commanded": the path fixes only the ratio of turn '
+        'to speed gain (and delay × speed). A timed recording of the robot (monotonic stamps) '
+        'separates them; `sim calibrate --from-runs` then fits the turn gain as well.',
+        f'- **Delay** {1000 * delay["value"]:.0f} ± {1000 * (delay["sigma"] or math.nan):.0f} '
+        f'ms from command to motion (the simulator default is 75 ms), i.e. '
+        f'{speed * delay["value"]:.3f} m of travel; this is what the paths fix best.',
+        '- The kinematic yaw lag is near zero: the delay absorbs the response time (delay and '
+        'lag trade off, see the correlations in the preset file).',
+        '',
+        '## Leave one run out',
+        '',
+        'The kinematic model refitted on one run only (from the preset, '
+        f'{args.loo_evaluations} evaluations, no global stage), then predicting the other run:',
+        '',
+        '| fitted on | speed gain | delay s | predicts | RMSE m sim / real | CCT s sim / real |',
+        '|---|---|---|---|---|---|',
+    ]
+    for names, prediction, values in loo:
+        m = prediction.metrics()
+        g = values['speed_gain']
+        d = values['delay_s']
+        out.append(
+            f'| {names} | {g.value:.4f} ± {g.sigma:.4f} | {d.value:.4f} ± {d.sigma:.4f} | '  # type: ignore[attr-defined]
+            f'{prediction.run.name} | {m["rmse_sim_m"]:.4f} / {m["rmse_real_m"]:.4f} '
+            f'(×{m["rmse_ratio"]:.2f}) | {m["cct_sim_s"]:.2f} / {m["cct_real_s"]:.2f} '
+            f'({100 * (float(m["cct_ratio"]) - 1):+.2f} %) |'
+        )
+    out += [
+        '',
+        '## Reproduce',
+        '',
+        '```bash',
+        f'hrbr-nav sim calibrate --from-runs {args.runs} --model kinematic -o '
+        f'{args.kinematic_preset} --force',
+        f'hrbr-nav sim calibrate --from-runs {args.runs} --model dynamic --initial '
+        f'{args.dynamic_preset} --no-global -o {args.dynamic_preset} --force',
+        f'hrbr-nav sim validate --runs {args.runs} --model kinematic --vehicle-config '
+        f'{args.kinematic_preset} --plot kin.png',
+        f'hrbr-nav sim report --runs {args.runs}',
+        '```',
+        '',
+    ]
+    return '\n'.join(out)

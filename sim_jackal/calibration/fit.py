@@ -1,0 +1,481 @@
+"""Closed-loop calibration of a vehicle model to real runs with scipy.optimize (issue 10 §1).
+
+Objective. For a candidate parameter vector θ every real run is driven again on the model
+(:func:`sim_jackal.calibration.validate.simulate_run`: same law, same course, 50 Hz) and
+compared in space. The residual vector is, run by run,
+
+    r = [ (e_sim(s_i) − e_real(s_i)) / RMSE_real        for the grid stations s_i ;
+          √N · (L_sim / L_real − 1) / 0.01  ]
+
+with e(s) the cross-track error against the distance along the course on a 0.1 m grid
+(:func:`~sim_jackal.calibration.validate.error_profile`), N the grid size and L the driven
+path length (the paper's CCT = L / speed). Each run counts by its length, relative to its own
+error level; a 1 % error in path length weighs as much as the whole cross-track term being off
+by its own RMSE. Timed runs add √N · (v̄_sim / v̄_real − 1) / 0.01 (mean speed).
+
+What a path can tell. Positions alone fix geometry, not time: at speed v a delay τ shifts the
+response along the course by v·τ, a lag τ_ω smooths it over v·τ_ω, and a yaw rate g_ω·ω bends the
+path by g_ω·ω/v. So from pose-only logs only v·τ, v·τ_ω and g_ω / v are identifiable; a time base
+must come from elsewhere. Here it comes from the assumption that the robot's yaw rate obeys the
+command in the steady state (turn gain 1, ``time_base`` in the result): the effective speed is
+then what makes the path bend as much as the commanded ω does. A timed recording (monotonic
+stamps) carries its own time base, and the turn gain is fitted too.
+
+Optimiser. An optional global stage (:func:`scipy.optimize.differential_evolution` on ½‖r‖²,
+Sobol initialisation, fixed seed, small population), then
+:func:`scipy.optimize.least_squares` (trust-region reflective, within the bounds, 2-point
+Jacobian with a relative step of 1 %: the closed loop is smooth at that scale, not below it).
+
+Uncertainty. σ_θ = √diag(s² (JᵀJ)⁻¹ · τ_int), J the Jacobian at the optimum, s² = ‖r‖²/(n − p),
+and τ_int ≥ 1 the integrated autocorrelation length of the cross-track residuals in grid
+samples (neighbouring residuals along a path are not independent; τ_int turns n into the
+effective n / τ_int). It is a local, linearised figure; leave-one-run-out fits
+(:func:`leave_one_out`) are the honest check of how well a fit carries to an unseen run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+import math
+import time
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+from scipy.optimize import differential_evolution, least_squares
+
+from sim_jackal.calibration.validate import (
+    VehicleParams,
+    compare_run,
+    with_fast_step,
+)
+from sim_jackal.dynamic.params import JackalParams
+from sim_jackal.errors import SimConfigError
+from sim_jackal.kinematic import KinematicParams
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
+    from hrbr_fuzzy_nav.types import FloatArray
+    from sim_jackal.calibration.runs import RealRun
+    from sim_jackal.calibration.validate import Comparison
+
+__all__ = [
+    'DYNAMIC_PARAMETERS',
+    'KINEMATIC_PARAMETERS',
+    'PATH_LENGTH_TOLERANCE',
+    'ClosedLoopFit',
+    'FitParameter',
+    'FittedValue',
+    'fit_runs',
+    'fit_space',
+    'leave_one_out',
+    'residual_vector',
+]
+
+PATH_LENGTH_TOLERANCE = 0.01
+"""The relative path-length (CCT) error that weighs as much as the whole e(s) term [1]."""
+
+
+@dataclass(frozen=True, slots=True)
+class FitParameter:
+    """One free parameter: its field, physical bounds and meaning.
+
+    Attributes:
+        name: the field of :class:`KinematicParams` or :class:`JackalParams`.
+        lower: lower bound.
+        upper: upper bound.
+        unit: its unit.
+        meaning: what it stands for physically, and why the bounds.
+    """
+
+    name: str
+    lower: float
+    upper: float
+    unit: str
+    meaning: str
+
+
+KINEMATIC_PARAMETERS: tuple[FitParameter, ...] = (
+    FitParameter(
+        'speed_gain',
+        0.5,
+        1.1,
+        '1',
+        'realised / commanded forward speed (1 to 2.2 m/s at the 2 m/s command)',
+    ),
+    FitParameter(
+        'delay_s',
+        0.0,
+        0.3,
+        's',
+        'command to wheels transport delay (the sim default is 0.075 s)',
+    ),
+    FitParameter(
+        'turn_time_constant_s',
+        0.0,
+        0.5,
+        's',
+        'first-order yaw-rate lag (wheel loop and traction)',
+    ),
+)
+"""Fitted in the pure unicycle (``use_wheel_saturation: false``) from pose-only runs."""
+
+TURN_GAIN = FitParameter(
+    'turn_gain', 0.5, 2.0, '1', 'realised / commanded yaw rate (timed runs only)'
+)
+
+DYNAMIC_PARAMETERS: tuple[FitParameter, ...] = (
+    FitParameter(
+        'cmd_linear_gain',
+        0.5,
+        1.1,
+        '1',
+        'command mapping factor g of v_l,r = g v ∓ c ω (authors: 0.9782)',
+    ),
+    FitParameter(
+        'delay_s',
+        0.0,
+        0.3,
+        's',
+        'command to wheels transport delay (authors: 0.075 s)',
+    ),
+)
+"""Fitted on the dynamic model: the command mapping's speed factor and the delay."""
+
+
+@dataclass(frozen=True, slots=True)
+class FittedValue:
+    """A fitted parameter: value, 1σ uncertainty, start and bounds.
+
+    Attributes:
+        parameter: what was fitted.
+        value: the fitted value.
+        sigma: its 1σ uncertainty (module docstring); NaN when J is singular.
+        start: where the local stage started.
+    """
+
+    parameter: FitParameter
+    value: float
+    sigma: float
+    start: float
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON/YAML-ready mapping."""
+        p = self.parameter
+        return {
+            'value': round(self.value, 6),
+            'sigma': None if not math.isfinite(self.sigma) else round(self.sigma, 6),
+            'bounds': [p.lower, p.upper],
+            'unit': p.unit,
+            'meaning': p.meaning,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopFit:
+    """The result of :func:`fit_runs`.
+
+    Attributes:
+        model: ``kinematic`` or ``dynamic``.
+        params: the fitted model parameters (everything not fitted as in the base).
+        values: the fitted parameters.
+        correlation: their correlation matrix (rows in ``values`` order).
+        time_base: where the time base came from (module docstring).
+        run_names: the runs fitted.
+        run_kinds: their kinds (``timed``/``pose-only``).
+        comparisons: each run predicted with ``params``.
+        start_cost: ½‖r‖² at the start of the local stage.
+        cost: ½‖r‖² at the optimum.
+        n_residuals: length of r.
+        autocorrelation_samples: τ_int (module docstring).
+        evaluations: closed-loop evaluations (each drives every run once).
+        wall_time_s: wall-clock time of the fit [s].
+    """
+
+    model: Literal['kinematic', 'dynamic']
+    params: VehicleParams
+    values: tuple[FittedValue, ...]
+    correlation: FloatArray
+    time_base: str
+    run_names: tuple[str, ...]
+    run_kinds: tuple[str, ...]
+    comparisons: tuple[Comparison, ...]
+    start_cost: float
+    cost: float
+    n_residuals: int
+    autocorrelation_samples: float
+    evaluations: int
+    wall_time_s: float
+
+    def value(self, name: str) -> FittedValue:
+        """The fitted value of the parameter called ``name``."""
+        for item in self.values:
+            if item.parameter.name == name:
+                return item
+        raise KeyError(name)
+
+    def residuals(self) -> dict[str, dict[str, float]]:
+        """Per run: RMS of the e(s) difference [m] and path length ratio − 1 [1]."""
+        return {
+            c.run.name: {
+                'profile_rms_m': round(c.profile_rms_m, 5),
+                'path_length_error': round(
+                    c.simulated.score.path_length_m / c.run.score.path_length_m - 1.0, 5
+                ),
+            }
+            for c in self.comparisons
+        }
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON/YAML-ready summary (no arrays)."""
+        return {
+            'model': self.model,
+            'runs': [
+                {'name': name, 'kind': kind}
+                for name, kind in zip(self.run_names, self.run_kinds, strict=True)
+            ],
+            'time_base': self.time_base,
+            'fitted': {v.parameter.name: v.to_dict() for v in self.values},
+            'correlation': [[round(float(x), 3) for x in row] for row in self.correlation],
+            'residuals': self.residuals(),
+            'cost': round(self.cost, 6),
+            'start_cost': round(self.start_cost, 6),
+            'n_residuals': self.n_residuals,
+            'autocorrelation_samples': round(self.autocorrelation_samples, 2),
+            'evaluations': self.evaluations,
+            'wall_time_s': round(self.wall_time_s, 1),
+        }
+
+
+def fit_space(
+    model: Literal['kinematic', 'dynamic'], runs: Sequence[RealRun]
+) -> tuple[VehicleParams, tuple[FitParameter, ...], str]:
+    """The base parameters, the free parameters and the time base for ``model`` and ``runs``.
+
+    Kinematic: the pure unicycle (the real runs show no slow-down in turns: no rim clamp),
+    speed lag τ_v = 0.1 s (it only shapes the first few decimetres of a constant-speed run).
+    Pose-only runs fit speed gain, delay and yaw lag with turn gain 1; if every run is timed
+    the turn gain is fitted too. Dynamic: the authors' model with the command mapping's speed
+    factor and the delay free.
+
+    Raises:
+        SimConfigError: an unknown model or no runs.
+    """
+    if not runs:
+        msg = 'runs: no runs to fit'
+        raise SimConfigError(msg)
+    timed = all(run.kind == 'timed' for run in runs)
+    if model == 'kinematic':
+        base: VehicleParams = KinematicParams(
+            use_wheel_saturation=False,
+            speed_time_constant_s=0.1,
+            turn_time_constant_s=0.1,
+            delay_s=0.075,
+            speed_gain=1.0,
+        )
+        free = KINEMATIC_PARAMETERS + ((TURN_GAIN,) if timed else ())
+    elif model == 'dynamic':
+        base = JackalParams()
+        free = DYNAMIC_PARAMETERS
+    else:
+        msg = f'--model: must be kinematic or dynamic, got {model!r}'
+        raise SimConfigError(msg)
+    if timed:
+        time_base = 'the recordings own stamps (every run timed): turn gain fitted'
+    elif model == 'kinematic':
+        time_base = (
+            'pose-only runs carry no time: turn gain held at 1 (the yaw rate obeys the command '
+            'in the steady state), which fixes the speed as the one that bends the path as '
+            'much as the commanded ω does'
+        )
+    else:
+        time_base = (
+            "pose-only runs carry no time: the dynamic model's own yaw response to the authors' "
+            'c = 0.275 m fixes it'
+        )
+    return base, free, time_base
+
+
+def _with_values(base: VehicleParams, names: Sequence[str], vector: FloatArray) -> VehicleParams:
+    values = {name: float(x) for name, x in zip(names, vector, strict=True)}
+    return replace(base, **values)  # type: ignore[arg-type]  # numeric fields only
+
+
+def residual_vector(comparisons: Sequence[Comparison]) -> FloatArray:
+    """The objective's residual vector for the runs' comparisons (module docstring)."""
+    parts: list[FloatArray] = []
+    for c in comparisons:
+        n = c.grid_m.size
+        parts.append((c.sim_profile - c.real_profile) / c.run.score.rmse_m)
+        length_ratio = c.simulated.score.path_length_m / c.run.score.path_length_m - 1.0
+        parts.append(np.array([math.sqrt(n) * length_ratio / PATH_LENGTH_TOLERANCE]))
+        if c.run.mean_speed_mps is not None and c.simulated.t_s.size > 1:
+            duration = float(c.simulated.t_s[-1] - c.simulated.t_s[0])
+            sim_speed = c.simulated.score.path_length_m / duration
+            speed_ratio = sim_speed / c.run.mean_speed_mps - 1.0
+            parts.append(np.array([math.sqrt(n) * speed_ratio / PATH_LENGTH_TOLERANCE]))
+    return np.concatenate(parts)
+
+
+def _autocorrelation_length(comparisons: Sequence[Comparison]) -> float:
+    """Integrated autocorrelation length of the e(s) residuals [grid samples], ≥ 1."""
+    lengths: list[float] = []
+    for c in comparisons:
+        r = c.sim_profile - c.real_profile
+        r = r - r.mean()
+        denom = float(r @ r)
+        if denom <= 0.0 or r.size < 4:
+            continue
+        tau = 1.0
+        for lag in range(1, r.size // 2):
+            rho = float(r[:-lag] @ r[lag:]) / denom
+            if rho <= 0.0:
+                break
+            tau += 2.0 * rho
+        lengths.append(tau)
+    return max(1.0, float(np.mean(lengths))) if lengths else 1.0
+
+
+def fit_runs(
+    runs: Sequence[RealRun],
+    *,
+    model: Literal['kinematic', 'dynamic'],
+    start: VehicleParams | None = None,
+    global_stage: bool | None = None,
+    max_evaluations: int = 30,
+    on_evaluation: Callable[[int, float], None] | None = None,
+) -> ClosedLoopFit:
+    """Fit ``model`` to the real runs, closed loop (module docstring).
+
+    Args:
+        runs: the real runs (:func:`sim_jackal.calibration.runs.load_runs`).
+        model: ``kinematic`` or ``dynamic``.
+        start: parameters to start the local stage from (their fitted fields are used); the
+            base of :func:`fit_space` if None.
+        global_stage: run differential evolution first; default: kinematic yes, dynamic no
+            (a dynamic run costs seconds; start it from the kinematic fit instead).
+        max_evaluations: evaluation budget of the local stage.
+        on_evaluation: called with (evaluation count, ½‖r‖²) after every evaluation.
+
+    Returns:
+        The fit.
+
+    Raises:
+        SimConfigError: no runs, or an unknown model.
+    """
+    wall_start = time.perf_counter()
+    base, free, time_base = fit_space(model, runs)
+    names = [p.name for p in free]
+    lower = np.array([p.lower for p in free])
+    upper = np.array([p.upper for p in free])
+    count = [0]
+
+    def comparisons_at(vector: FloatArray) -> list[Comparison]:
+        params = with_fast_step(_with_values(base, names, vector))
+        return [compare_run(run, params, label=model) for run in runs]
+
+    def residual(vector: FloatArray) -> FloatArray:
+        r = residual_vector(comparisons_at(np.clip(vector, lower, upper)))
+        count[0] += 1
+        if on_evaluation is not None:
+            on_evaluation(count[0], 0.5 * float(r @ r))
+        return r
+
+    x0 = np.array(
+        [getattr(start if start is not None else base, name) for name in names], dtype=float
+    )
+    x0 = np.clip(x0, lower + 1e-9, upper - 1e-9)
+    if global_stage if global_stage is not None else model == 'kinematic':
+        outcome = differential_evolution(
+            lambda v: 0.5 * float(np.sum(np.square(residual(v)))),
+            list(zip(lower, upper, strict=True)),
+            popsize=5,
+            maxiter=4,
+            init='sobol',
+            seed=0,
+            polish=False,
+            tol=1e-3,
+            x0=x0,
+        )
+        x0 = np.clip(np.asarray(outcome.x, dtype=float), lower + 1e-9, upper - 1e-9)
+    r0 = residual(x0)
+    result = least_squares(
+        residual,
+        x0,
+        bounds=(lower, upper),
+        method='trf',
+        diff_step=1e-2,
+        x_scale='jac',
+        max_nfev=max_evaluations,
+        xtol=1e-4,
+        ftol=1e-6,
+    )
+    x = np.asarray(result.x, dtype=float)
+    comparisons = comparisons_at(x)
+    r = residual_vector(comparisons)
+    jac = np.asarray(result.jac, dtype=float)
+    tau = _autocorrelation_length(comparisons)
+    dof = max(1, r.size - x.size)
+    s2 = float(r @ r) / dof
+    try:
+        cov = np.linalg.inv(jac.T @ jac) * s2 * tau
+        sigma = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        with np.errstate(invalid='ignore', divide='ignore'):
+            corr = cov / np.outer(sigma, sigma)
+    except np.linalg.LinAlgError:
+        sigma = np.full(x.size, math.nan)
+        corr = np.full((x.size, x.size), math.nan)
+    final = _with_values(base, names, x)
+    if isinstance(final, KinematicParams):
+        final = replace(final, dt_s=KinematicParams().dt_s)
+    values = tuple(
+        FittedValue(parameter=p, value=float(v), sigma=float(s), start=float(s0))
+        for p, v, s, s0 in zip(free, x, sigma, x0, strict=True)
+    )
+    return ClosedLoopFit(
+        model=model,
+        params=final,
+        values=values,
+        correlation=corr,
+        time_base=time_base,
+        run_names=tuple(run.name for run in runs),
+        run_kinds=tuple(run.kind for run in runs),
+        comparisons=tuple(comparisons),
+        start_cost=0.5 * float(r0 @ r0),
+        cost=0.5 * float(r @ r),
+        n_residuals=int(r.size),
+        autocorrelation_samples=tau,
+        evaluations=count[0],
+        wall_time_s=time.perf_counter() - wall_start,
+    )
+
+
+def leave_one_out(
+    runs: Sequence[RealRun],
+    *,
+    model: Literal['kinematic', 'dynamic'],
+    start: VehicleParams | None = None,
+    max_evaluations: int = 40,
+) -> list[tuple[ClosedLoopFit, Comparison]]:
+    """Fit on all runs but one and predict the one left out, for every run.
+
+    Returns:
+        One (fit without run k, prediction of run k) per run.
+
+    Raises:
+        SimConfigError: fewer than two runs.
+    """
+    if len(runs) < 2:
+        msg = 'runs: leave-one-run-out needs at least two runs'
+        raise SimConfigError(msg)
+    out: list[tuple[ClosedLoopFit, Comparison]] = []
+    for k, held_out in enumerate(runs):
+        rest = [run for j, run in enumerate(runs) if j != k]
+        fit = fit_runs(rest, model=model, start=start, max_evaluations=max_evaluations)
+        out.append((fit, compare_run(held_out, fit.params, label=f'{model} fit without it')))
+    return out
+
+
+def field_names(params: VehicleParams) -> list[str]:
+    """The field names of a parameter object, in declaration order."""
+    return [item.name for item in fields(params)]
