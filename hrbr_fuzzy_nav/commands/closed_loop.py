@@ -67,7 +67,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--vehicle-config',
         type=Path,
         default=None,
-        help="simulator vehicle config or preset (e.g. config/kinematic_real.yaml with "
+        help='simulator vehicle config or preset (e.g. config/kinematic_real.yaml with '
         '--model kinematic; default: the shipped one for the model)',
     )
     parser.add_argument(

@@ -1,14 +1,15 @@
 """``hrbr-nav sim calibrate|validate|report``: fit the vehicle models (issue 3 §1, issue 10).
 
-``sim calibrate`` without ``--from-runs`` fits the kinematic model to the dynamic one or to a bag
-(step commands). ``sim calibrate --from-runs RUNS.yaml --model M`` fits model M closed loop to
+``sim calibrate`` without ``--from-runs`` fits the kinematic model to the dynamic one or to a
+bag (step commands). ``sim calibrate --from-runs RUNS.yaml --model M`` fits model M closed loop to
 real runs (:mod:`sim_jackal.calibration.fit`) and writes a preset; ``sim validate`` predicts
 real runs with a vehicle config and prints predicted vs real; ``sim report`` writes
 ``docs/sim_to_real.md`` (:mod:`hrbr_fuzzy_nav.commands.sim_report`).
 
-For the step fit it prints the fitted parameters and the RMS residuals before (the starting parameters: the
-built-in :class:`~sim_jackal.kinematic.KinematicParams` defaults, or ``--initial``) and after,
-and writes a kinematic config file that :func:`sim_jackal.vehicles.make_vehicle` loads. It never
+For the step fit it prints the fitted parameters and the RMS residuals before (the starting
+parameters: the built-in :class:`~sim_jackal.kinematic.KinematicParams` defaults, or
+``--initial``) and after, and writes a kinematic config file that
+:func:`sim_jackal.vehicles.make_vehicle` loads. It never
 overwrites a file without ``--force``. Bad input (a missing or unusable bag, a bad config, an
 existing output file) exits 2.
 """
@@ -18,7 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 from hrbr_fuzzy_nav.errors import InputError
 
@@ -168,7 +169,7 @@ def format_calibration(result: CalibrationResult) -> str:
     return '\n'.join(lines)
 
 
-def calibrate_command(args: argparse.Namespace) -> int:
+def calibrate_command(args: argparse.Namespace) -> int:  # noqa: PLR0912 - two modes
     """Run ``hrbr-nav sim calibrate``."""
     from sim_jackal.calibration import protocol as calibrate  # noqa: PLC0415 - lazy import
     from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415
@@ -289,7 +290,7 @@ def calibrate_runs_command(args: argparse.Namespace) -> int:
     if args.max_evaluations is not None and args.max_evaluations < 1:
         msg = f'--max-evaluations: must be >= 1, got {args.max_evaluations}'
         raise InputError(msg)
-    model = args.model or 'kinematic'
+    model: Literal['kinematic', 'dynamic'] = 'dynamic' if args.model == 'dynamic' else 'kinematic'
     output: Path = args.output
     if output == DEFAULT_OUTPUT:
         msg = '-o: give the preset file to write (e.g. -o config/kinematic_real.yaml)'
@@ -298,7 +299,7 @@ def calibrate_runs_command(args: argparse.Namespace) -> int:
     runs = load_runs(args.from_runs)
     start = None
     if args.initial is not None:
-        start = _load_params(model, args.initial)
+        start = _load_initial(model, args.initial)
     elif args.vehicle_config is not None:
         start = _load_params(model, args.vehicle_config)
     for run in runs:
@@ -334,6 +335,21 @@ def _argv_tail(args: argparse.Namespace) -> list[str]:
     if args.initial is not None:
         tail += ['--initial', str(args.initial)]
     return tail
+
+
+def _load_initial(model: str, path: Path) -> VehicleParams:
+    """The start of a fit: a config of the model, or for the dynamic model a kinematic preset."""
+    if model == 'dynamic':
+        import yaml  # noqa: PLC0415
+
+        try:
+            data = yaml.safe_load(path.read_text(encoding='utf-8'))
+        except (OSError, UnicodeDecodeError, yaml.YAMLError) as err:
+            msg = f'{path}: --initial: cannot read: {err}'
+            raise InputError(msg) from None
+        if isinstance(data, dict) and 'kinematic' in data:
+            return _load_params('kinematic', path)
+    return _load_params(model, path)
 
 
 def _load_params(model: str, path: Path) -> VehicleParams:

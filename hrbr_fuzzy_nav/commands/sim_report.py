@@ -118,7 +118,7 @@ def _paper_rows(runs: tuple[RealRun, ...]) -> list[dict[str, float | str | bool]
     return rows
 
 
-def report_command(args: argparse.Namespace) -> int:  # noqa: PLR0915 - one page, top to bottom
+def report_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim report``."""
     from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
     from sim_jackal.calibration.figures import plot_comparisons  # noqa: PLC0415
@@ -164,9 +164,19 @@ def report_command(args: argparse.Namespace) -> int:  # noqa: PLR0915 - one page
         prediction = compare_run(held_out, fit.params, label=f'kinematic fitted on {names}')
         loo.append((names, prediction, {v.parameter.name: v for v in fit.values}))
     args.figure.parent.mkdir(parents=True, exist_ok=True)
-    shown = [c for c in comparisons if 'preset' in c.model_label or 'dynamic, default' in c.model_label]
+    shown = [
+        c for c in comparisons if 'preset' in c.model_label or 'dynamic, default' in c.model_label
+    ]
     plot_comparisons(shown, args.figure, title='Course C: real Jackal runs and the models')
-    text = _page(args, runs, rows, kin_record, dyn_record, loo, comparisons)
+    text = _page(
+        args,
+        runs=runs,
+        rows=rows,
+        kin_record=kin_record,
+        dyn_record=dyn_record,
+        loo=loo,
+        comparisons=comparisons,
+    )
     args.docs.write_text(text, encoding='utf-8')
     print(comparison_table(rows, markdown=False))
     print(f'wrote {args.docs} and {args.figure}')
@@ -194,8 +204,9 @@ def _target_lines(comparisons: list[Comparison]) -> list[str]:
     return lines
 
 
-def _page(  # noqa: PLR0913, PLR0915 - the page's parts
+def _page(
     args: argparse.Namespace,
+    *,
     runs: tuple[RealRun, ...],
     rows: list[dict[str, float | str | bool]],
     kin_record: dict[str, object],
@@ -241,14 +252,14 @@ def _page(  # noqa: PLR0913, PLR0915 - the page's parts
         'multiples of it, while the number of log rows per pose varies from 1 to 20: the poses, '
         'not the rows, come at a fixed rate, and the robot kept a constant speed (no slow-down '
         'in turns, so no rim-speed clamp in the kinematic preset). The rate itself is not in '
-        f'the data: {step:.4f} m per pose is {step * 50:.2f} m/s at the EKF\'s usual 50 Hz, more '
+        f"the data: {step:.4f} m per pose is {step * 50:.2f} m/s at the EKF's usual 50 Hz, more "
         'than a Jackal can drive, so the logger received only some of the poses. With the '
         f'fitted speed below ({speed:.3f} m/s) the poses came every {1000 * step / speed:.1f} '
         f'ms ({speed / step:.1f} Hz).',
         '',
         '## Predicted vs real',
         '',
-        'Each model drives the run\'s law on course C from where the real run started, closed '
+        "Each model drives the run's law on course C from where the real run started, closed "
         'loop at 50 Hz; the real metrics are `hrbr-nav score` on the bag (Table 10). Path RMS: '
         'RMS distance between the real and the simulated driven paths.',
         '',
@@ -276,7 +287,7 @@ def _page(  # noqa: PLR0913, PLR0915 - the page's parts
         '',
         f'- **Slower than commanded, not turning more** — under the stated time base: the '
         f'effective speed is {speed:.3f} ± {speed_sigma:.3f} m/s for the 2.0 m/s command '
-        f'(speed gain {gain["value"]:.3f}), close to the 1.5 m/s of the paper\'s text. From '
+        f"(speed gain {gain['value']:.3f}), close to the 1.5 m/s of the paper's text. From "
         'positions alone this cannot be told apart from "2.0 m/s and turning '
         f'{1 / gain["value"]:.2f}× more than commanded": the path fixes only the ratio of turn '
         'to speed gain (and delay × speed). A timed recording of the robot (monotonic stamps) '

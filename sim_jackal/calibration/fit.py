@@ -11,7 +11,8 @@ with e(s) the cross-track error against the distance along the course on a 0.1 m
 (:func:`~sim_jackal.calibration.validate.error_profile`), N the grid size and L the driven
 path length (the paper's CCT = L / speed). Each run counts by its length, relative to its own
 error level; a 1 % error in path length weighs as much as the whole cross-track term being off
-by its own RMSE. Timed runs add √N · (v̄_sim / v̄_real − 1) / 0.01 (mean speed).
+by its own RMSE. Timed runs add √N · (v̄_sim / v̄_real − 1) / 0.01, v̄ the mean speed along the
+course (station span / duration: pose noise does not inflate it as it inflates a path length).
 
 What a path can tell. Positions alone fix geometry, not time: at speed v a delay τ shifts the
 response along the course by v·τ, a lag τ_ω smooths it over v·τ_ω, and a yaw rate g_ω·ω bends the
@@ -29,8 +30,10 @@ Jacobian with a relative step of 1 %: the closed loop is smooth at that scale, n
 Uncertainty. σ_θ = √diag(s² (JᵀJ)⁻¹ · τ_int), J the Jacobian at the optimum, s² = ‖r‖²/(n − p),
 and τ_int ≥ 1 the integrated autocorrelation length of the cross-track residuals in grid
 samples (neighbouring residuals along a path are not independent; τ_int turns n into the
-effective n / τ_int). It is a local, linearised figure; leave-one-run-out fits
-(:func:`leave_one_out`) are the honest check of how well a fit carries to an unseen run.
+effective n / τ_int). It is a local, linearised, statistical figure: it does not include
+biases, such as the few tenths of a percent by which pose noise lengthens a measured path.
+Leave-one-run-out fits (:func:`leave_one_out`) are the honest check of how well a fit carries
+to an unseen run.
 """
 
 from __future__ import annotations
@@ -66,6 +69,7 @@ __all__ = [
     'ClosedLoopFit',
     'FitParameter',
     'FittedValue',
+    'dynamic_start',
     'fit_runs',
     'fit_space',
     'leave_one_out',
@@ -264,6 +268,9 @@ def fit_space(
     if not runs:
         msg = 'runs: no runs to fit'
         raise SimConfigError(msg)
+    if str(model) not in {'kinematic', 'dynamic'}:
+        msg = f'--model: must be kinematic or dynamic, got {model!r}'
+        raise SimConfigError(msg)
     timed = all(run.kind == 'timed' for run in runs)
     if model == 'kinematic':
         base: VehicleParams = KinematicParams(
@@ -271,17 +278,18 @@ def fit_space(
             speed_time_constant_s=0.1,
             turn_time_constant_s=0.1,
             delay_s=0.075,
-            speed_gain=1.0,
+            # Not 1: at 1 × 2 m/s the unicycle sits on its 2 m/s limit, where a forward
+            # difference sees no slope and the local stage would never leave the start.
+            speed_gain=0.9,
         )
         free = KINEMATIC_PARAMETERS + ((TURN_GAIN,) if timed else ())
-    elif model == 'dynamic':
+    else:
         base = JackalParams()
         free = DYNAMIC_PARAMETERS
-    else:
-        msg = f'--model: must be kinematic or dynamic, got {model!r}'
-        raise SimConfigError(msg)
     if timed:
-        time_base = 'the recordings own stamps (every run timed): turn gain fitted'
+        time_base = "the recordings' own stamps (every run is timed)" + (
+            ': turn gain fitted' if model == 'kinematic' else ''
+        )
     elif model == 'kinematic':
         time_base = (
             'pose-only runs carry no time: turn gain held at 1 (the yaw rate obeys the command '
@@ -294,6 +302,28 @@ def fit_space(
             'c = 0.275 m fixes it'
         )
     return base, free, time_base
+
+
+DYNAMIC_WHEEL_LAG_S = 0.1
+"""The dynamic model's own speed response time (its wheel loop, docs/simulator.md) [s]."""
+
+_DYNAMIC_SPEED_RATIO = 1.950 / (2.0 * 0.9782)
+"""Steady forward speed of the default dynamic model ÷ (g · v_cmd) at v_cmd = 2 m/s."""
+
+
+def dynamic_start(kinematic: KinematicParams) -> JackalParams:
+    """A start for the dynamic fit from a kinematic fit: same speed, same total delay.
+
+    g = speed_gain / (the dynamic model's speed ÷ g v at 2 m/s), and the delay is the
+    kinematic delay plus its yaw lag minus the dynamic model's own response time
+    (:data:`DYNAMIC_WHEEL_LAG_S`), at least 0.
+    """
+    total_s = kinematic.delay_s + kinematic.turn_time_constant_s - DYNAMIC_WHEEL_LAG_S
+    return replace(
+        JackalParams(),
+        cmd_linear_gain=kinematic.speed_gain / _DYNAMIC_SPEED_RATIO,
+        delay_s=max(0.0, total_s),
+    )
 
 
 def _with_values(base: VehicleParams, names: Sequence[str], vector: FloatArray) -> VehicleParams:
@@ -311,8 +341,8 @@ def residual_vector(comparisons: Sequence[Comparison]) -> FloatArray:
         parts.append(np.array([math.sqrt(n) * length_ratio / PATH_LENGTH_TOLERANCE]))
         if c.run.mean_speed_mps is not None and c.simulated.t_s.size > 1:
             duration = float(c.simulated.t_s[-1] - c.simulated.t_s[0])
-            sim_speed = c.simulated.score.path_length_m / duration
-            speed_ratio = sim_speed / c.run.mean_speed_mps - 1.0
+            span = float(c.simulated.station_m[-1] - c.simulated.station_m[0])
+            speed_ratio = span / duration / c.run.mean_speed_mps - 1.0
             parts.append(np.array([math.sqrt(n) * speed_ratio / PATH_LENGTH_TOLERANCE]))
     return np.concatenate(parts)
 
@@ -351,7 +381,8 @@ def fit_runs(
         runs: the real runs (:func:`sim_jackal.calibration.runs.load_runs`).
         model: ``kinematic`` or ``dynamic``.
         start: parameters to start the local stage from (their fitted fields are used); the
-            base of :func:`fit_space` if None.
+            base of :func:`fit_space` if None. For the dynamic model a kinematic fit may be
+            given (:func:`dynamic_start`).
         global_stage: run differential evolution first; default: kinematic yes, dynamic no
             (a dynamic run costs seconds; start it from the kinematic fit instead).
         max_evaluations: evaluation budget of the local stage.
@@ -381,6 +412,8 @@ def fit_runs(
             on_evaluation(count[0], 0.5 * float(r @ r))
         return r
 
+    if model == 'dynamic' and isinstance(start, KinematicParams):
+        start = dynamic_start(start)
     x0 = np.array(
         [getattr(start if start is not None else base, name) for name in names], dtype=float
     )

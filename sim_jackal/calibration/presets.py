@@ -55,10 +55,10 @@ def preset_text(fit: ClosedLoopFit, *, command: str, runs: Sequence[str]) -> str
         f'# Time base: {fit.time_base}.',
         '# Fitted values ± 1σ [bounds]:',
     ]
-    for item in fit.values:
-        p = item.parameter
+    for fitted in fit.values:
+        p = fitted.parameter
         header.append(
-            f'#   {p.name} = {item.value:.4f} ± {item.sigma:.4f} {p.unit} '
+            f'#   {p.name} = {fitted.value:.4f} ± {fitted.sigma:.4f} {p.unit} '
             f'[{p.lower:g}, {p.upper:g}]: {p.meaning}'
         )
     header.append('# Residuals (RMS of e_sim(s) − e_real(s); path length sim/real − 1):')

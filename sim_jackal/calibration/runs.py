@@ -49,6 +49,8 @@ from hrbr_fuzzy_nav.types import Pose2D
 from sim_jackal.errors import SimConfigError
 
 if TYPE_CHECKING:
+    import numpy.typing as npt
+
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.metrics import Score
     from hrbr_fuzzy_nav.types import FloatArray
@@ -142,7 +144,7 @@ class RealRun:
         pose_step_m: median distance between consecutive distinct poses [m].
         pose_step_spread: interquartile range of those distances / the median [1].
         has_twist: the odometry's twist is filled (non-zero somewhere).
-        mean_speed_mps: path length / duration for ``timed`` runs [m/s]; None otherwise.
+        mean_speed_mps: along-course distance / duration for ``timed`` runs [m/s]; else None.
         start: where the run started: the first pose, heading along the first 0.2 m driven.
     """
 
@@ -211,7 +213,10 @@ def load_manifest(path: Path | str) -> Manifest:
     try:
         data: object = yaml.safe_load(text)
     except yaml.YAMLError as err:
-        raise _fail(str(path), 'runs', f'not valid YAML: {err}') from None
+        mark = getattr(err, 'problem_mark', None)
+        field = f'line {mark.line + 1}, column {mark.column + 1}' if mark else 'runs'
+        problem = getattr(err, 'problem', None) or str(err).splitlines()[0]
+        raise _fail(str(path), field, f'invalid YAML: {problem}') from None
     if not isinstance(data, dict) or 'runs' not in data:
         raise _fail(str(path), 'runs', 'missing: the manifest is a mapping with a runs: list')
     unknown = sorted(str(key) for key in data if key != 'runs')
@@ -277,7 +282,7 @@ def _entry(path: Path, base: Path, index: int, raw: object) -> RunEntry:
     )
 
 
-def distinct_poses(x_m: FloatArray, y_m: FloatArray) -> FloatArray:
+def distinct_poses(x_m: FloatArray, y_m: FloatArray) -> npt.NDArray[np.intp]:
     """Indices of the samples whose position differs from the previous sample's.
 
     Args:
@@ -358,22 +363,25 @@ def load_run(entry: RunEntry) -> RealRun:
     from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415 - the bag layer
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
 
-    where = entry.where
+    where = str(entry.manifest)
+    prefix = f'runs[{entry.index}].'
     try:
         course = load_course(entry.course)
     except InputError as err:
-        raise _fail(where, 'course', str(err)) from None
+        raise _fail(where, f'{prefix}course', str(err)) from None
     speed_mps = course.speed_mps if entry.speed_mps is None else entry.speed_mps
     try:
         real_score, bag = score_bag(entry.bag, course=course, speed_mps=speed_mps)
     except InputError as err:
-        raise _fail(where, 'bag', str(err)) from None
+        raise _fail(where, f'{prefix}bag', str(err)) from None
     trajectory = bag.trajectory
     n_samples = len(trajectory)
     keep = distinct_poses(trajectory.x_m, trajectory.y_m)
     if keep.size < 2:
         raise _fail(
-            where, 'bag', f'{entry.bag}: a single pose ({n_samples} samples): nothing to fit'
+            where,
+            f'{prefix}bag',
+            f'{entry.bag}: a single pose ({n_samples} samples): nothing to fit',
         )
     x_m, y_m = trajectory.x_m[keep], trajectory.y_m[keep]
     steps = np.hypot(np.diff(x_m), np.diff(y_m))
@@ -381,14 +389,14 @@ def load_run(entry: RunEntry) -> RealRun:
     if path_m < MIN_PATH_M:
         raise _fail(
             where,
-            'bag',
+            f'{prefix}bag',
             f'{entry.bag}: no motion to fit: the robot drove {path_m:.3f} m '
             f'(need >= {MIN_PATH_M:g} m)',
         )
     if keep.size < MIN_POSES:
         raise _fail(
             where,
-            'bag',
+            f'{prefix}bag',
             f'{entry.bag}: too short: {keep.size} distinct poses (need >= {MIN_POSES})',
         )
     kind, reason = _classify(trajectory.t_s[keep], n_samples, keep.size)
@@ -396,7 +404,7 @@ def load_run(entry: RunEntry) -> RealRun:
     if station[-1] - station[0] < MIN_PATH_M:
         raise _fail(
             where,
-            'course',
+            f'{prefix}course',
             f'the run advances only {station[-1] - station[0]:.2f} m along {course.name}: '
             'is it the course that was driven?',
         )
@@ -414,7 +422,8 @@ def load_run(entry: RunEntry) -> RealRun:
     if kind == 'timed':
         t_s = trajectory.t_s[keep][:n] - float(trajectory.t_s[keep][0])
         duration = float(t_s[-1] - t_s[0])
-        mean_speed = float(np.sum(steps[: n - 1])) / duration if duration > 0.0 else None
+        span = float(station[-1] - station[0])
+        mean_speed = span / duration if duration > 0.0 else None
     away = np.flatnonzero(np.hypot(x_m - x_m[0], y_m - y_m[0]) >= _START_HEADING_M)
     ahead = int(away[0]) if away.size else x_m.size - 1
     start = Pose2D(

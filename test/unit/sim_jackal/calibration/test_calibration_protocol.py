@@ -1,4 +1,4 @@
-"""Tests of the kinematic-model calibration (sim_jackal/calibration/protocol.py) and ``hrbr-nav sim``."""
+"""Tests of the step fit of the kinematic model (sim_jackal/calibration/protocol.py), ``sim``."""
 
 from __future__ import annotations
 

@@ -1,0 +1,128 @@
+"""The shipped presets against the real course-C runs (../shared/data/real_runs, issue 10 §4).
+
+These tests read the real runs beside the repository. Without them they are skipped on a
+developer's machine and FAIL under CI (``CI`` set), so a CI checkout that lost the data cannot
+pass silently.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import pytest
+import yaml
+
+from hrbr_fuzzy_nav.cli import main
+from sim_jackal.calibration.fit import fit_runs
+from sim_jackal.calibration.runs import load_runs
+from sim_jackal.calibration.validate import compare_run
+from sim_jackal.dynamic.params import load_jackal_params
+from sim_jackal.kinematic import KinematicJackal
+from sim_jackal.vehicles import make_vehicle
+
+if TYPE_CHECKING:
+    from sim_jackal.calibration.runs import RealRun
+
+CONFIG = Path(__file__).resolve().parents[4] / 'config'
+MANIFEST = CONFIG / 'real_runs_course_c.yaml'
+KINEMATIC_PRESET = CONFIG / 'kinematic_real.yaml'
+DYNAMIC_PRESET = CONFIG / 'jackal_real.yaml'
+REAL_RUNS = (CONFIG / '../../shared/data/real_runs').resolve()
+TABLE_10 = {'pp_C': (0.0245, 0.1122, 52.9134), 'fzy_C': (0.0195, 0.1269, 52.4711)}
+
+
+@pytest.fixture(scope='module')
+def real_runs() -> tuple[RealRun, ...]:
+    """The two course-C runs of the shipped manifest."""
+    if not (REAL_RUNS / 'pp_C').is_dir() or not (REAL_RUNS / 'fzy_C').is_dir():
+        message = f'{REAL_RUNS}: the real runs are missing (../shared/data/real_runs)'
+        if os.environ.get('CI'):
+            pytest.fail(message)
+        pytest.skip(message)
+    return load_runs(MANIFEST)
+
+
+def _record(path: Path) -> dict[str, object]:
+    data = yaml.safe_load(path.read_text(encoding='utf-8'))
+    record = data['calibration']
+    assert isinstance(record, dict)
+    return record
+
+
+def test_the_paper_logs_are_pose_only_and_score_as_table_10(
+    real_runs: tuple[RealRun, ...],
+) -> None:
+    runs = real_runs
+    for run in runs:
+        assert run.kind == 'pose-only'
+        assert 'repeat the previous pose' in run.kind_reason
+        assert not run.has_twist
+        rmse, max_error, cct = TABLE_10[run.name]
+        assert run.score.rmse_m == pytest.approx(rmse, abs=5e-5)
+        assert run.score.max_error_m == pytest.approx(max_error, abs=5e-5)
+        assert run.score.cct_s == pytest.approx(cct, abs=5e-4)
+        # A fixed-rate pose stream: new poses 0.074 m apart, 2 % interquartile spread.
+        assert run.pose_step_m == pytest.approx(0.0741, abs=0.0005)
+        assert run.pose_step_spread < 0.03
+
+
+def test_presets_load_everywhere_a_vehicle_config_is_accepted() -> None:
+    vehicle = make_vehicle('kinematic', config_path=KINEMATIC_PRESET)
+    assert isinstance(vehicle, KinematicJackal)
+    assert not vehicle.params.use_wheel_saturation
+    record = _record(KINEMATIC_PRESET)
+    fitted = record['fitted']
+    assert isinstance(fitted, dict)
+    assert vehicle.params.speed_gain == pytest.approx(fitted['speed_gain']['value'])
+    dynamic = load_jackal_params(DYNAMIC_PRESET)
+    dyn_fitted = _record(DYNAMIC_PRESET)['fitted']
+    assert isinstance(dyn_fitted, dict)
+    assert dynamic.cmd_linear_gain == pytest.approx(dyn_fitted['cmd_linear_gain']['value'])
+    assert make_vehicle('dynamic', config_path=DYNAMIC_PRESET).name == 'dynamic'
+
+
+def test_run_accepts_the_kinematic_preset(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ['run', '--course', 'course2_c', '--law', 'pure_pursuit', '--model', 'kinematic']
+    assert main([*args, '--vehicle-config', str(KINEMATIC_PRESET), '--json']) == 0
+    assert '"completed": true' in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_calibrating_from_the_real_runs_reproduces_the_kinematic_preset(
+    real_runs: tuple[RealRun, ...],
+) -> None:
+    """A reduced budget: the local stage from the preset must stay within its 1σ."""
+    runs = real_runs
+    preset = make_vehicle('kinematic', config_path=KINEMATIC_PRESET)
+    assert isinstance(preset, KinematicJackal)
+    fit = fit_runs(
+        runs, model='kinematic', start=preset.params, global_stage=False, max_evaluations=4
+    )
+    fitted = _record(KINEMATIC_PRESET)['fitted']
+    assert isinstance(fitted, dict)
+    for item in fit.values:
+        shipped = fitted[item.parameter.name]
+        assert abs(item.value - shipped['value']) <= shipped['sigma'], item.parameter.name
+        assert item.sigma == pytest.approx(shipped['sigma'], rel=0.5)
+    # The targets of issue 10 §3 on the fitting data.
+    for c in fit.comparisons:
+        assert abs(c.simulated.score.rmse_m / c.run.score.rmse_m - 1.0) <= 0.10
+        assert abs(c.simulated.score.cct_s / c.run.score.cct_s - 1.0) <= 0.005
+
+
+@pytest.mark.slow
+def test_the_dynamic_preset_predicts_the_real_runs_as_recorded(
+    real_runs: tuple[RealRun, ...],
+) -> None:
+    runs = real_runs
+    params = load_jackal_params(DYNAMIC_PRESET)
+    record = _record(DYNAMIC_PRESET)
+    residuals = record['residuals']
+    assert isinstance(residuals, dict)
+    for run in runs:
+        c = compare_run(run, params, label='dynamic preset')
+        # The preset file's residuals are what its parameters give (deterministic model).
+        assert c.profile_rms_m == pytest.approx(residuals[run.name]['profile_rms_m'], abs=2e-4)
+        assert abs(c.simulated.score.rmse_m / run.score.rmse_m - 1.0) <= 0.20
