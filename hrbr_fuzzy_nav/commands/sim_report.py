@@ -13,15 +13,16 @@ from __future__ import annotations
 import argparse
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import yaml
 
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
+    from sim_jackal.calibration.fit import FittedValue
     from sim_jackal.calibration.runs import RealRun
-    from sim_jackal.calibration.validate import Comparison
+    from sim_jackal.calibration.validate import Comparison, VehicleParams
 
 __all__ = ['register', 'report_command']
 
@@ -55,6 +56,17 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
         type=int,
         default=20,
         help='evaluation budget of each leave-one-run-out kinematic fit',
+    )
+    parser.add_argument(
+        '--no-dynamic-loo',
+        action='store_true',
+        help='skip the leave-one-run-out fits of the dynamic model (minutes)',
+    )
+    parser.add_argument(
+        '--dynamic-loo-evaluations',
+        type=int,
+        default=4,
+        help='evaluation budget of each leave-one-run-out dynamic fit (from the dynamic preset)',
     )
     parser.set_defaults(handler=report_command)
 
@@ -148,21 +160,24 @@ def report_command(args: argparse.Namespace) -> int:
     for label, params in models:
         comparisons.extend(compare_run(run, params, label=label) for run in runs)
     rows = [c.metrics() for c in comparisons] + _paper_rows(runs)
-    loo: list[tuple[str, Comparison, dict[str, object]]] = []
-    for k, held_out in enumerate(runs):
-        rest = [run for j, run in enumerate(runs) if j != k]
-        if not rest:
-            break
-        fit = fit_runs(
-            rest,
-            model='kinematic',
-            start=kin_preset.params,
-            global_stage=False,
-            max_evaluations=args.loo_evaluations,
-        )
-        names = ', '.join(run.name for run in rest)
-        prediction = compare_run(held_out, fit.params, label=f'kinematic fitted on {names}')
-        loo.append((names, prediction, {v.parameter.name: v for v in fit.values}))
+    loo: list[tuple[str, Comparison, dict[str, FittedValue]]] = []
+    dyn_preset = load_jackal_params(args.dynamic_preset)
+    plans: list[tuple[Literal['kinematic', 'dynamic'], VehicleParams, int]] = [
+        ('kinematic', kin_preset.params, args.loo_evaluations)
+    ]
+    if not args.no_dynamic_loo:
+        plans.append(('dynamic', dyn_preset, args.dynamic_loo_evaluations))
+    for model, start, budget in plans:
+        for k, held_out in enumerate(runs):
+            rest = [run for j, run in enumerate(runs) if j != k]
+            if not rest:
+                break
+            fit = fit_runs(
+                rest, model=model, start=start, global_stage=False, max_evaluations=budget
+            )
+            names = ', '.join(run.name for run in rest)
+            prediction = compare_run(held_out, fit.params, label=f'{model} fitted on {names}')
+            loo.append((names, prediction, {v.parameter.name: v for v in fit.values}))
     args.figure.parent.mkdir(parents=True, exist_ok=True)
     shown = [
         c for c in comparisons if 'preset' in c.model_label or 'dynamic, default' in c.model_label
@@ -211,7 +226,7 @@ def _page(
     rows: list[dict[str, float | str | bool]],
     kin_record: dict[str, object],
     dyn_record: dict[str, object],
-    loo: list[tuple[str, Comparison, dict[str, object]]],
+    loo: list[tuple[str, Comparison, dict[str, FittedValue]]],
     comparisons: list[Comparison],
 ) -> str:
     from sim_jackal.calibration.validate import comparison_table  # noqa: PLC0415
@@ -220,6 +235,16 @@ def _page(
     assert isinstance(kin_fit, dict)  # noqa: S101
     gain = kin_fit['speed_gain']
     delay = kin_fit['delay_s']
+    lag = kin_fit['turn_time_constant_s']
+    kin_names = list(kin_fit)
+    correlation = kin_record['correlation']
+    assert isinstance(correlation, list)  # noqa: S101 - written by preset_text
+    corr = float(correlation[kin_names.index('delay_s')][kin_names.index('turn_time_constant_s')])
+    dyn_fit = dyn_record['fitted']
+    assert isinstance(dyn_fit, dict)  # noqa: S101
+    dyn_gain = dyn_fit['cmd_linear_gain']
+    dyn_delay = dyn_fit['delay_s']
+    dyn_speed = dyn_gain['value'] * runs[0].speed_mps * 1.950 / (2.0 * 0.9782)
     speed = gain['value'] * runs[0].speed_mps
     speed_sigma = (gain['sigma'] or math.nan) * runs[0].speed_mps
     figure = Path(args.figure)
@@ -295,23 +320,35 @@ def _page(
         f'- **Delay** {1000 * delay["value"]:.0f} ± {1000 * (delay["sigma"] or math.nan):.0f} '
         f'ms from command to motion (the simulator default is 75 ms), i.e. '
         f'{speed * delay["value"]:.3f} m of travel; this is what the paths fix best.',
-        '- The kinematic yaw lag is near zero: the delay absorbs the response time (delay and '
-        'lag trade off, see the correlations in the preset file).',
+        f'- The kinematic yaw lag is {1000 * lag["value"]:.0f} ± '
+        f'{1000 * (lag["sigma"] or math.nan):.0f} ms; delay and lag trade off (correlation '
+        f'{corr:+.2f}): their sum, {1000 * (delay["value"] + lag["value"]):.0f} ms, is better '
+        'determined than either.',
+        f'- The dynamic model agrees: its command factor g = {dyn_gain["value"]:.4f} ± '
+        f"{dyn_gain['sigma'] or math.nan:.4f} (the authors' 0.9782) gives a steady "
+        f'{dyn_speed:.3f} m/s at the 2 m/s command, and its delay is '
+        f'{1000 * dyn_delay["value"]:.0f} ± {1000 * (dyn_delay["sigma"] or math.nan):.0f} ms on '
+        'top of its own wheel-loop response (about 0.1 s).',
         '',
         '## Leave one run out',
         '',
-        'The kinematic model refitted on one run only (from the preset, '
-        f'{args.loo_evaluations} evaluations, no global stage), then predicting the other run:',
+        'Each model refitted on one run only (from its preset, no global stage; '
+        f'{args.loo_evaluations} evaluations for the kinematic model, '
+        f'{args.dynamic_loo_evaluations} for the dynamic one), then predicting the other run. '
+        'Both runs are on course C, so this checks the transfer between laws, not between '
+        'courses:',
         '',
-        '| fitted on | speed gain | delay s | predicts | RMSE m sim / real | CCT s sim / real |',
+        '| model | fitted on | fitted values ± 1σ | predicts | RMSE m sim / real | '
+        'CCT s sim / real |',
         '|---|---|---|---|---|---|',
     ]
     for names, prediction, values in loo:
         m = prediction.metrics()
-        g = values['speed_gain']
-        d = values['delay_s']
+        fitted_text = '; '.join(
+            f'{name} {v.value:.4f} ± {v.sigma:.4f}' for name, v in values.items()
+        )
         out.append(
-            f'| {names} | {g.value:.4f} ± {g.sigma:.4f} | {d.value:.4f} ± {d.sigma:.4f} | '  # type: ignore[attr-defined]
+            f'| {prediction.model_label.split()[0]} | {names} | {fitted_text} | '
             f'{prediction.run.name} | {m["rmse_sim_m"]:.4f} / {m["rmse_real_m"]:.4f} '
             f'(×{m["rmse_ratio"]:.2f}) | {m["cct_sim_s"]:.2f} / {m["cct_real_s"]:.2f} '
             f'({100 * (float(m["cct_ratio"]) - 1):+.2f} %) |'
