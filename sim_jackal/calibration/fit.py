@@ -24,8 +24,9 @@ stamps) carries its own time base, and the turn gain is fitted too.
 
 Optimiser. An optional global stage (:func:`scipy.optimize.differential_evolution` on ½‖r‖²,
 Sobol initialisation, fixed seed, small population), then
-:func:`scipy.optimize.least_squares` (trust-region reflective, within the bounds, 2-point
-Jacobian with a relative step of 1 %: the closed loop is smooth at that scale, not below it).
+:func:`scipy.optimize.least_squares` (trust-region reflective, within the bounds, forward
+differences with an absolute step per parameter, :attr:`FitParameter.step`: the closed loop is
+smooth at that scale, not below it).
 
 Uncertainty. σ_θ = √diag(s² (JᵀJ)⁻¹ · τ_int), J the Jacobian at the optimum, s² = ‖r‖²/(n − p),
 and τ_int ≥ 1 the integrated autocorrelation length of the cross-track residuals in grid
@@ -90,6 +91,8 @@ class FitParameter:
         upper: upper bound.
         unit: its unit.
         meaning: what it stands for physically, and why the bounds.
+        step: the finite-difference step of the Jacobian, absolute (the dynamic model's delay
+            moves in 0.5 ms substeps, so a relative step of a small delay can change nothing).
     """
 
     name: str
@@ -97,6 +100,7 @@ class FitParameter:
     upper: float
     unit: str
     meaning: str
+    step: float = 0.005
 
 
 KINEMATIC_PARAMETERS: tuple[FitParameter, ...] = (
@@ -113,6 +117,7 @@ KINEMATIC_PARAMETERS: tuple[FitParameter, ...] = (
         0.3,
         's',
         'command to wheels transport delay (the sim default is 0.075 s)',
+        0.004,
     ),
     FitParameter(
         'turn_time_constant_s',
@@ -142,9 +147,19 @@ DYNAMIC_PARAMETERS: tuple[FitParameter, ...] = (
         0.3,
         's',
         'command to wheels transport delay (authors: 0.075 s)',
+        0.004,
+    ),
+    FitParameter(
+        'cmd_angular_gain_m',
+        0.15,
+        0.5,
+        'm',
+        'command mapping factor c of v_l,r = g v ∓ c ω: how hard the wheels turn the robot '
+        '(authors: 0.275 m)',
+        0.003,
     ),
 )
-"""Fitted on the dynamic model: the command mapping's speed factor and the delay."""
+"""Fitted on the dynamic model: the command mapping's factors and the delay."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -259,8 +274,8 @@ def fit_space(
     Kinematic: the pure unicycle (the real runs show no slow-down in turns: no rim clamp),
     speed lag τ_v = 0.1 s (it only shapes the first few decimetres of a constant-speed run).
     Pose-only runs fit speed gain, delay and yaw lag with turn gain 1; if every run is timed
-    the turn gain is fitted too. Dynamic: the authors' model with the command mapping's speed
-    factor and the delay free.
+    the turn gain is fitted too. Dynamic: the authors' model with the command mapping's two
+    factors (g on v, c on ω) and the delay free.
 
     Raises:
         SimConfigError: an unknown model or no runs.
@@ -298,8 +313,9 @@ def fit_space(
         )
     else:
         time_base = (
-            "pose-only runs carry no time: the dynamic model's own yaw response to the authors' "
-            'c = 0.275 m fixes it'
+            'pose-only runs carry no time: only the dynamic model itself (its wheel loop and '
+            'skid depend on speed) tells speed from turn, weakly (see the correlation of '
+            'cmd_linear_gain and cmd_angular_gain_m)'
         )
     return base, free, time_base
 
@@ -366,7 +382,7 @@ def _autocorrelation_length(comparisons: Sequence[Comparison]) -> float:
     return max(1.0, float(np.mean(lengths))) if lengths else 1.0
 
 
-def fit_runs(
+def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
     runs: Sequence[RealRun],
     *,
     model: Literal['kinematic', 'dynamic'],
@@ -405,12 +421,32 @@ def fit_runs(
         params = with_fast_step(_with_values(base, names, vector))
         return [compare_run(run, params, label=model) for run in runs]
 
+    cache: dict[tuple[float, ...], FloatArray] = {}
+
     def residual(vector: FloatArray) -> FloatArray:
-        r = residual_vector(comparisons_at(np.clip(vector, lower, upper)))
+        key = tuple(float(x) for x in np.clip(vector, lower, upper))
+        if key in cache:
+            return cache[key]
+        r = residual_vector(comparisons_at(np.array(key)))
         count[0] += 1
         if on_evaluation is not None:
             on_evaluation(count[0], 0.5 * float(r @ r))
+        cache.clear()  # keep the last one only: the Jacobian's base point
+        cache[key] = r
         return r
+
+    steps = np.array([p.step for p in free])
+
+    def jacobian(vector: FloatArray) -> FloatArray:
+        base_r = residual(vector)
+        columns = []
+        for i in range(vector.size):
+            h = steps[i] if vector[i] + steps[i] <= upper[i] else -steps[i]
+            trial = vector.copy()
+            trial[i] += h
+            columns.append((residual_vector(comparisons_at(trial)) - base_r) / h)
+            count[0] += 1
+        return np.column_stack(columns)
 
     if model == 'dynamic' and isinstance(start, KinematicParams):
         start = dynamic_start(start)
@@ -437,7 +473,7 @@ def fit_runs(
         x0,
         bounds=(lower, upper),
         method='trf',
-        diff_step=1e-2,
+        jac=jacobian,
         x_scale='jac',
         max_nfev=max_evaluations,
         xtol=1e-4,
@@ -446,7 +482,7 @@ def fit_runs(
     x = np.asarray(result.x, dtype=float)
     comparisons = comparisons_at(x)
     r = residual_vector(comparisons)
-    jac = np.asarray(result.jac, dtype=float)
+    jac = jacobian(x)
     tau = _autocorrelation_length(comparisons)
     dof = max(1, r.size - x.size)
     s2 = float(r @ r) / dof
