@@ -126,3 +126,17 @@ def test_the_dynamic_preset_predicts_the_real_runs_as_recorded(
         # The preset file's residuals are what its parameters give (deterministic model).
         assert c.profile_rms_m == pytest.approx(residuals[run.name]['profile_rms_m'], abs=2e-4)
         assert abs(c.simulated.score.rmse_m / run.score.rmse_m - 1.0) <= 0.20
+
+
+def test_closed_loop_checks_the_vehicle_config_before_starting(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('kinematic:\n  delay_s: -1\n', encoding='utf-8')
+    args = ['closed-loop', '--model', 'kinematic', '--out', str(tmp_path / 'out')]
+    assert main([*args, '--vehicle-config', str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert str(bad) in err[0]
+    assert 'delay_s' in err[0]
+    assert not (tmp_path / 'out').exists()
