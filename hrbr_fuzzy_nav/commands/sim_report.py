@@ -244,6 +244,7 @@ def _page(
     assert isinstance(dyn_fit, dict)  # noqa: S101
     dyn_gain = dyn_fit['cmd_linear_gain']
     dyn_delay = dyn_fit['delay_s']
+    dyn_c = dyn_fit['cmd_angular_gain_m']
     dyn_speed = dyn_gain['value'] * runs[0].speed_mps * 1.950 / (2.0 * 0.9782)
     speed = gain['value'] * runs[0].speed_mps
     speed_sigma = (gain['sigma'] or math.nan) * runs[0].speed_mps
@@ -310,25 +311,33 @@ def _page(
         '',
         '## What the fit says about the robot',
         '',
-        f'- **Slower than commanded, not turning more** — under the stated time base: the '
-        f'effective speed is {speed:.3f} ± {speed_sigma:.3f} m/s for the 2.0 m/s command '
-        f"(speed gain {gain['value']:.3f}), close to the 1.5 m/s of the paper's text. From "
-        'positions alone this cannot be told apart from "2.0 m/s and turning '
-        f'{1 / gain["value"]:.2f}× more than commanded": the path fixes only the ratio of turn '
-        'to speed gain (and delay × speed). A timed recording of the robot (monotonic stamps) '
+        f'- **Slower than commanded** (or turning more: positions cannot tell which). With the '
+        f'kinematic time base the effective speed is {speed:.3f} ± {speed_sigma:.3f} m/s for the '
+        f"2.0 m/s command (speed gain {gain['value']:.3f}), close to the 1.5 m/s of the paper's "
+        'text; the same paths are driven at 2.0 m/s by a robot turning '
+        f'{1 / gain["value"]:.2f}× more than commanded: a path fixes only the ratio of turn to '
+        'speed gain (and delay × speed). A timed recording of the robot (monotonic stamps) '
         'separates them; `sim calibrate --from-runs` then fits the turn gain as well.',
-        f'- **Delay** {1000 * delay["value"]:.0f} ± {1000 * (delay["sigma"] or math.nan):.0f} '
-        f'ms from command to motion (the simulator default is 75 ms), i.e. '
-        f'{speed * delay["value"]:.3f} m of travel; this is what the paths fix best.',
-        f'- The kinematic yaw lag is {1000 * lag["value"]:.0f} ± '
-        f'{1000 * (lag["sigma"] or math.nan):.0f} ms; delay and lag trade off (correlation '
-        f'{corr:+.2f}): their sum, {1000 * (delay["value"] + lag["value"]):.0f} ms, is better '
-        'determined than either.',
+        f'- **Response time**: delay {1000 * delay["value"]:.0f} ± '
+        f'{1000 * (delay["sigma"] or math.nan):.0f} ms (the simulator default is 75 ms) and a '
+        f'yaw lag of {1000 * lag["value"]:.0f} ± {1000 * (lag["sigma"] or math.nan):.0f} ms. '
+        f'The two trade off (correlation {corr:+.2f}); their sum, '
+        f'{1000 * (delay["value"] + lag["value"]):.0f} ms or '
+        f'{speed * (delay["value"] + lag["value"]):.2f} m of travel, is what the paths fix.',
         f'- The dynamic model agrees: its command factor g = {dyn_gain["value"]:.4f} ± '
         f"{dyn_gain['sigma'] or math.nan:.4f} (the authors' 0.9782) gives a steady "
         f'{dyn_speed:.3f} m/s at the 2 m/s command, and its delay is '
         f'{1000 * dyn_delay["value"]:.0f} ± {1000 * (dyn_delay["sigma"] or math.nan):.0f} ms on '
-        'top of its own wheel-loop response (about 0.1 s).',
+        'top of its own wheel-loop response (about 0.1 s). It also turns harder than the '
+        f"authors' mapping: c = {dyn_c['value']:.4f} ± {dyn_c['sigma'] or math.nan:.4f} m "
+        'instead of 0.275 m (g and c are correlated, see the preset file).',
+        '- **Where the models fall short**: every preset row predicts a smaller RMSE and max '
+        'error than the robot had. The real fuzzy run overshoots the first two corners '
+        '(s ≈ 17 and 22 m) and the last (s ≈ 101 m) by 0.09–0.13 m where the models stay at '
+        '0.05–0.07 m (figure), and its straights sit closer to the line; nothing in the bounds '
+        'reproduces those and the pure pursuit corners at once. The fit matches e(s), and what '
+        'it cannot explain it leaves out, which lowers the predicted RMSE: the kinematic '
+        'preset meets the 10 % target, the dynamic one misses 20 % on the fuzzy run.',
         '',
         '## Leave one run out',
         '',
@@ -353,19 +362,32 @@ def _page(
             f'(×{m["rmse_ratio"]:.2f}) | {m["cct_sim_s"]:.2f} / {m["cct_real_s"]:.2f} '
             f'({100 * (float(m["cct_ratio"]) - 1):+.2f} %) |'
         )
+    for model in ('kinematic', 'dynamic'):
+        ratios = [
+            float(p.metrics()['rmse_ratio']) for _, p, _ in loo if p.model_label.startswith(model)
+        ]
+        if ratios:
+            out.append('')
+            out.append(
+                f"{model.capitalize()}, fitted on one law, predicts the other law's RMSE at "
+                f"×{min(ratios):.2f}–×{max(ratios):.2f} of the robot's (the preset fitted on "
+                'both: see the table above).'
+            )
     out += [
         '',
         '## Reproduce',
         '',
         '```bash',
-        f'hrbr-nav sim calibrate --from-runs {args.runs} --model kinematic -o '
-        f'{args.kinematic_preset} --force',
-        f'hrbr-nav sim calibrate --from-runs {args.runs} --model dynamic --initial '
-        f'{args.dynamic_preset} --no-global -o {args.dynamic_preset} --force',
+        str(kin_record['command']),
+        str(dyn_record['command']),
         f'hrbr-nav sim validate --runs {args.runs} --model kinematic --vehicle-config '
         f'{args.kinematic_preset} --plot kin.png',
         f'hrbr-nav sim report --runs {args.runs}',
         '```',
+        '',
+        'Wall time here (2 cores shared with other jobs, load about 12): kinematic fit about '
+        '70 s, dynamic fit about 10 min, this report about 8 min (mostly the dynamic '
+        'leave-one-out fits; `--no-dynamic-loo` skips them).',
         '',
     ]
     return '\n'.join(out)
