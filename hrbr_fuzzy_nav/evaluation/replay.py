@@ -133,14 +133,19 @@ class _PoseWithCovariance(Protocol):
     pose: _Pose
 
 
-class _Odometry(Protocol):
-    header: _Header
-    pose: _PoseWithCovariance
-
-
 class _Twist(Protocol):
     linear: _Vector3
     angular: _Vector3
+
+
+class _TwistWithCovariance(Protocol):
+    twist: _Twist
+
+
+class _Odometry(Protocol):
+    header: _Header
+    pose: _PoseWithCovariance
+    twist: _TwistWithCovariance
 
 
 class _TwistStamped(Protocol):
@@ -184,6 +189,8 @@ class BagData:
         placement: the course's placement ``oMc`` from the controller's last status that has
             one (``course_frame: start_pose``), or None.
         abort_reason: the reason of a geofence abort (status ``aborted``), or ''.
+        odom_linear_vel: the odometry's twist ``linear.x`` per trajectory sample [m/s].
+        odom_angular_vel: the odometry's twist ``angular.z`` per trajectory sample [rad/s].
     """
 
     path: Path
@@ -204,6 +211,8 @@ class BagData:
     course_frame: str | None = None
     placement: Pose2D | None = None
     abort_reason: str = ''
+    odom_linear_vel: FloatArray | None = None
+    odom_angular_vel: FloatArray | None = None
 
     def summary(self) -> dict[str, object]:
         """Return the JSON-ready description of the bag (no arrays)."""
@@ -266,7 +275,7 @@ def read_bag(
     try:
         odom = _choose_odom_topic(bag_path, raw.topics, odom_topic)
         cmd, cmd_warnings = _choose_cmd_topic(bag_path, raw.topics, cmd_topic)
-        trajectory, time_source, odom_warnings, odom_log_s = _decode_odometry(
+        trajectory, time_source, odom_warnings, odom_log_s, twist = _decode_odometry(
             bag_path, odom, raw.messages
         )
     except BagInputError as err:
@@ -310,6 +319,8 @@ def read_bag(
         course_frame=course_frame,
         placement=placement,
         abort_reason=abort_reason,
+        odom_linear_vel=twist[:, 0],
+        odom_angular_vel=twist[:, 1],
     )
 
 
@@ -832,11 +843,12 @@ def _seconds(stamps_ns: Sequence[int]) -> FloatArray:
 
 def _decode_odometry(
     path: Path, topic: str, messages: Sequence[tuple[str, int, bytes]]
-) -> tuple[Trajectory, Literal['header', 'log'], list[str], FloatArray]:
-    """Odometry messages → Trajectory (and each kept sample's log time [s])."""
+) -> tuple[Trajectory, Literal['header', 'log'], list[str], FloatArray, FloatArray]:
+    """Odometry messages → Trajectory, each kept sample's log time [s] and twist (v, ω)."""
     header_ns: list[int] = []
     log_ns: list[int] = []
     values: list[tuple[float, float, float, float, float, float]] = []
+    twists: list[tuple[float, float]] = []
     n_dropped = 0
     index = 0
     for msg_topic, log_time, data in messages:
@@ -859,6 +871,8 @@ def _decode_odometry(
             n_dropped += 1
             continue
         values.append(row)
+        twist = odom.twist.twist
+        twists.append((float(twist.linear.x), float(twist.angular.z)))
         header_ns.append(_stamp_ns(odom.header))
         log_ns.append(log_time)
     warnings = []
@@ -885,7 +899,8 @@ def _decode_odometry(
         y_m=np.ascontiguousarray(table[:, 1]),
         yaw_rad=quaternion_to_yaw(table[:, 2], table[:, 3], table[:, 4], table[:, 5]),
     )
-    return trajectory, time_source, warnings, _seconds([log_ns[k] for k in keep])
+    twist_table = np.asarray([twists[k] for k in keep], dtype=np.float64).reshape(-1, 2)
+    return trajectory, time_source, warnings, _seconds([log_ns[k] for k in keep]), twist_table
 
 
 def _in_time_order(stamps_ns: Sequence[int]) -> tuple[list[int], int]:
