@@ -47,6 +47,7 @@ from hrbr_fuzzy_nav.control.fuzzy import (
     output_grid,
     shipped_hierarchy_path,
 )
+from hrbr_fuzzy_nav.metrics import root_mean_square
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
@@ -241,7 +242,7 @@ def best_s(function: Callable[[], object], repeats: int) -> float:
 
 def _diff(a: FloatArray, b: FloatArray) -> dict[str, float]:
     d = np.abs(np.asarray(a) - np.asarray(b))
-    return {'max': float(np.max(d)), 'rms': float(np.sqrt(np.mean(d**2)))}
+    return {'max': float(np.max(d)), 'rms': root_mean_square(d)}
 
 
 def measure_fuzzy_compare(

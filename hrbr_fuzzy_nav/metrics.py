@@ -17,6 +17,10 @@ which the tracker reports the course complete (all samples if it never does). Ov
   course polyline — free of the jumps dist_err_line makes when the segment switches;
 * ``path_length_m``: the driven length Σ|p_{j+1} − p_j| over the window.
 
+Every RMS is :func:`root_mean_square`: the values are divided by their largest magnitude before
+squaring, so no square underflows into subnormal numbers (or overflows), and the result never
+exceeds max |value| — not even by a rounding error (issue 9 §1).
+
 ``completion_time_s`` = t(first complete sample) − t_start, where t_start is the time of the
 first command with non-zero linear velocity when commands are given (else the first sample);
 NaN when the course was not completed. Over all commands: ``saturation_fraction`` (share with
@@ -47,7 +51,9 @@ __all__ = [
     'Score',
     'Trajectory',
     'distance_to_polyline',
+    'root_mean_square',
     'score',
+    'trapezoid_weights',
 ]
 
 SATURATION_TOLERANCE_RADPS = 1e-9
@@ -192,6 +198,69 @@ class Score:
         return result
 
 
+def root_mean_square(values: npt.ArrayLike, weights: npt.ArrayLike | None = None) -> float:
+    """Return √(Σ wᵢ vᵢ² / Σ wᵢ), the (weighted) root mean square of ``values``.
+
+    Computed as m · √(Σ wᵢ (vᵢ/m)² / Σ wᵢ) with m = max |vᵢ|: every (vᵢ/m)² is in [0, 1], so no
+    square is subnormal or infinite, and since rounding is monotonic the (weighted) sum of the
+    squares never exceeds the sum of the weights (N without weights; both summed in the same
+    order), so the mean is ≤ 1 and result ≤ max |vᵢ| holds exactly in floating point, which
+    √(mean v²) does not for tiny values. Equal magnitudes give exactly that magnitude.
+
+    Args:
+        values: finite numbers, at least one, shape (N,).
+        weights: non-negative finite weights with a positive sum, shape (N,); None: all equal.
+
+    Returns:
+        The RMS [unit of ``values``]; 0.0 when every value is 0.
+
+    Raises:
+        InputError: empty or non-finite values, or bad weights.
+    """
+    v = np.abs(np.asarray(values, dtype=np.float64))
+    if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)):
+        msg = f'values: must be a non-empty 1-D array of finite numbers, got shape {v.shape}'
+        raise InputError(msg)
+    peak = float(np.max(v))
+    if peak == 0.0:
+        return 0.0
+    ratio = v / peak
+    squares = ratio * ratio
+    if weights is None:
+        mean = float(np.mean(squares))
+    else:
+        w = np.asarray(weights, dtype=np.float64)
+        total = float(np.sum(w)) if w.shape == v.shape else math.nan
+        if not (math.isfinite(total) and total > 0.0 and np.all(w >= 0.0)):
+            msg = (
+                f'weights: must be {v.size} non-negative finite numbers with a positive sum, '
+                f'got shape {w.shape}'
+            )
+            raise InputError(msg)
+        mean = float(np.sum(squares * w)) / total
+    return peak * math.sqrt(mean)
+
+
+def trapezoid_weights(t_s: npt.ArrayLike) -> FloatArray:
+    """Return the trapezoid rule's weight of each sample: ∫f dt ≈ Σ wⱼ f(tⱼ).
+
+    wⱼ = (t_{j+1} − t_{j−1}) / 2 inside, (t₁ − t₀) / 2 and (t_N − t_{N−1}) / 2 at the ends; with
+    them :func:`root_mean_square` gives √(∫e² dt / T), the time-weighted RMS.
+
+    Args:
+        t_s: non-decreasing sample times, shape (N,) [s].
+
+    Returns:
+        The weights, shape (N,) [s]; they sum to t_N − t₀ (up to rounding).
+    """
+    t = np.asarray(t_s, dtype=np.float64)
+    dt = np.diff(t)
+    weights = np.zeros(t.shape)
+    weights[:-1] += 0.5 * dt
+    weights[1:] += 0.5 * dt
+    return weights
+
+
 def distance_to_polyline(x_m: FloatArray, y_m: FloatArray, waypoints: FloatArray) -> FloatArray:
     """Return each point's distance to the nearest point of a polyline (clamped segments).
 
@@ -267,14 +336,9 @@ def score(
     x_m = trajectory.x_m[:n_scored]
     y_m = trajectory.y_m[:n_scored]
 
-    rmse = float(np.sqrt(np.mean(e * e)))
-    duration_s = float(t_s[-1] - t_s[0])
-    if duration_s > 0.0:
-        e_sq = e * e
-        integral = float(np.sum(0.5 * (e_sq[1:] + e_sq[:-1]) * np.diff(t_s)))
-        rmse_time = math.sqrt(integral / duration_s)
-    else:
-        rmse_time = rmse
+    rmse = root_mean_square(e)
+    time_weights = trapezoid_weights(t_s)
+    rmse_time = root_mean_square(e, time_weights) if np.sum(time_weights) > 0.0 else rmse
     nearest = distance_to_polyline(x_m, y_m, course)
     path_length = float(np.sum(np.hypot(np.diff(x_m), np.diff(y_m))))
 
@@ -299,7 +363,7 @@ def score(
         max_error_m=float(np.max(np.abs(e))),
         cct_s=path_length / speed_mps,
         rmse_time_weighted_m=rmse_time,
-        rms_nearest_m=float(np.sqrt(np.mean(nearest * nearest))),
+        rms_nearest_m=root_mean_square(nearest),
         max_nearest_m=float(np.max(nearest)),
         completion_time_s=completion,
         completed=completed,

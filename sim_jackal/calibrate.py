@@ -47,6 +47,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
+from hrbr_fuzzy_nav.metrics import root_mean_square
 from sim_jackal.errors import SimConfigError
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
 
@@ -435,10 +436,6 @@ def _model_response(
     return recording.response()
 
 
-def _rms(values: FloatArray) -> float:
-    return float(np.sqrt(np.mean(np.square(values))))
-
-
 def _minimise(
     residual: Callable[[FloatArray], FloatArray],
     start: FloatArray,
@@ -542,8 +539,8 @@ def fit_kinematic(
     if not (np.all(np.isfinite(plant.v_mps)) and np.all(np.isfinite(plant.omega_radps))):
         msg = f'{source}: the response holds non-finite values'
         raise SimConfigError(msg)
-    scale_v = max(_rms(plant.v_mps), 1e-6)
-    scale_w = max(_rms(plant.omega_radps), 1e-6)
+    scale_v = max(root_mean_square(plant.v_mps), 1e-6)
+    scale_w = max(root_mean_square(plant.omega_radps), 1e-6)
     if scale_v <= 1e-6 and scale_w <= 1e-6:
         msg = f'{source}: the plant never moved; nothing to fit'
         raise SimConfigError(msg)
@@ -575,10 +572,10 @@ def fit_kinematic(
     return CalibrationResult(
         params=fitted_params,
         initial_params=initial,
-        rms_v_mps=_rms(fitted.v_mps - plant.v_mps),
-        rms_omega_radps=_rms(fitted.omega_radps - plant.omega_radps),
-        initial_rms_v_mps=_rms(initial_response.v_mps - plant.v_mps),
-        initial_rms_omega_radps=_rms(initial_response.omega_radps - plant.omega_radps),
+        rms_v_mps=root_mean_square(fitted.v_mps - plant.v_mps),
+        rms_omega_radps=root_mean_square(fitted.omega_radps - plant.omega_radps),
+        initial_rms_v_mps=root_mean_square(initial_response.v_mps - plant.v_mps),
+        initial_rms_omega_radps=root_mean_square(initial_response.omega_radps - plant.omega_radps),
         source=source,
         n_samples=n,
         iterations=iterations,

@@ -368,9 +368,9 @@ def test_score_of_finite_input_is_finite_and_consistent(
     ):
         assert math.isfinite(value)
         assert value >= 0.0
-    assert result.rmse_m <= result.max_error_m * (1 + 1e-12) + 1e-300
-    assert result.rmse_time_weighted_m <= result.max_error_m * (1 + 1e-9) + 1e-300
-    assert result.rms_nearest_m <= result.max_nearest_m * (1 + 1e-12) + 1e-300
+    assert result.rmse_m <= result.max_error_m
+    assert result.rmse_time_weighted_m <= result.max_error_m
+    assert result.rms_nearest_m <= result.max_nearest_m
     assert result.cct_s == pytest.approx(result.path_length_m / speed_mps)
     assert result.n_samples == len(trajectory)
     assert 1 <= result.n_scored <= result.n_samples

@@ -271,3 +271,17 @@ def test_distance_to_polyline_by_hand() -> None:
     y = np.array([1.0, 2.0, -4.0, 6.0])
     # (2, 1): 1 to segment 0; (5, 2): 1 to segment 1; (−3, −4): 5 to A; (4, 6): 2 to the end.
     np.testing.assert_allclose(distance_to_polyline(x, y, course), [1.0, 1.0, 5.0, 2.0])
+
+
+def test_a_tiny_error_gives_an_rmse_no_larger_than_the_max_error() -> None:
+    # Issue 9 §1, found by test_score_of_finite_input_is_finite_and_consistent: e² of a value
+    # this small is subnormal and loses digits, so √(mean e²) came out above max |e|.
+    y_m = 9.56477496e-158
+    trajectory = Trajectory(
+        t_s=np.array([0.0]), x_m=np.array([0.0]), y_m=np.array([y_m]), yaw_rad=np.zeros(1)
+    )
+    result = score(trajectory, [[0.0, 0.0], [0.05, 0.0]], speed_mps=1.0)
+    assert result.max_error_m == y_m
+    assert result.rmse_m == y_m
+    assert result.rmse_time_weighted_m == y_m
+    assert result.rms_nearest_m == result.max_nearest_m == y_m
