@@ -419,6 +419,7 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
     from hrbr_fuzzy_nav.closed_loop import NodeProcess, ros_environment, stop_process  # noqa: PLC0415
     from hrbr_fuzzy_nav.control.settings import ControllerSettings  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.ros_domain import reserve_domain_id  # noqa: PLC0415
 
     phases = (
         ('50hz', 50.0, phase_s),
@@ -438,7 +439,8 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
     settings = ControllerSettings(
         law=law, course=course, control_rate=0.0, odom_timeout=10.0, cmd_vel_stamped=True
     )
-    domain_id = 100 + os.getpid() % 100
+    domain = reserve_domain_id()
+    domain_id = domain.domain_id
     env = ros_environment(domain_id)
     temp = None
     if log_dir is None:
@@ -498,6 +500,7 @@ def measure_loop_latency(  # noqa: PLR0915 - one sequential procedure
             probe.close()
         for node in nodes:
             stop_process(node.process, timeout_s=5.0)
+        domain.release()
         if temp is not None:
             temp.cleanup()
     return _summarise(results, course=course, law=law, phase_s=phase_s, duration_s=duration_s)

@@ -22,6 +22,7 @@ import time
 from typing import IO, TYPE_CHECKING
 
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
+from hrbr_fuzzy_nav.ros_domain import DomainReservation, reserve_domain_id
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -209,7 +210,7 @@ def run_closed_loop(
         model: simulator model, ``dynamic`` or ``kinematic``.
         lockstep: the simulator waits for each command (deterministic).
         real_time_factor: simulator pacing; 0 = as fast as possible.
-        domain_id: ROS domain; derived from the process id if None.
+        domain_id: ROS domain; None: one reserved for the run (:mod:`.ros_domain`).
         speed_mps: commanded speed [m/s].
         max_angular_velocity: ω limit [rad/s].
         lookahead_distance: pure pursuit lookahead [m].
@@ -230,7 +231,9 @@ def run_closed_loop(
         msg = f'{out_dir}: output folder exists and is not empty'
         raise InputError(msg)
     out_dir.mkdir(parents=True, exist_ok=True)
-    domain = domain_id if domain_id is not None else 1 + os.getpid() % 100
+    # A domain no other run on this machine holds, until the nodes are stopped.
+    reservation = reserve_domain_id() if domain_id is None else DomainReservation.given(domain_id)
+    domain = reservation.domain_id
     env = ros_environment(domain)
     bag_path = out_dir / 'bag'
     extra = extra_parameters or {}
@@ -292,6 +295,7 @@ def run_closed_loop(
             time.sleep(0.05)
     finally:
         codes = {name: stop_process(node.process) for name, node in nodes.items()}
+        reservation.release()
     score_path = bag_path / 'score.json'
     if not score_path.is_file():
         tail = nodes['hrbr_evaluator'].log_tail() if 'hrbr_evaluator' in nodes else ''

@@ -1,15 +1,15 @@
 """Fixtures for tests with real ROS 2 processes: a private domain, node processes, a test node.
 
-Every test gets its own ``ROS_DOMAIN_ID`` with discovery on localhost, so parallel runs cannot
-cross-talk. Nodes are the installed executables started with ``subprocess`` (launch_testing is
-not installable from the package index here); they are stopped with SIGINT, then SIGTERM,
-then SIGKILL.
+Every test reserves its own ``ROS_DOMAIN_ID`` (:mod:`hrbr_fuzzy_nav.ros_domain`: an exclusive
+lock held until the test's processes are stopped) with discovery on localhost, so parallel runs
+on one machine cannot cross-talk. Nodes are the installed executables started with
+``subprocess`` (launch_testing is not installable from the package index here); they are
+stopped with SIGINT, then SIGTERM, then SIGKILL.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
-import itertools
 import os
 from pathlib import Path
 import time
@@ -21,20 +21,15 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 from hrbr_fuzzy_nav.closed_loop import NodeProcess, ros_environment, stop_process
-
-_DOMAINS = itertools.count()
-
-
-def _domain_id() -> int:
-    # 1..200, spread by process so that two suites on one machine rarely meet.
-    return 1 + (os.getpid() * 7 + next(_DOMAINS)) % 200
+from hrbr_fuzzy_nav.ros_domain import reserve_domain_id
 
 
 class RosGraph:
     """The processes of one test, in one ROS domain, plus an in-test rclpy node."""
 
     def __init__(self, tmp_path: Path) -> None:
-        self.domain_id = _domain_id()
+        self._domain = reserve_domain_id()
+        self.domain_id = self._domain.domain_id
         self.env = ros_environment(self.domain_id)
         self.log_dir = tmp_path
         self.nodes: dict[str, NodeProcess] = {}
@@ -98,6 +93,7 @@ class RosGraph:
             self._node.destroy_node()
         if self._context is not None:
             self._context.try_shutdown()
+        self._domain.release()
 
 
 @pytest.fixture

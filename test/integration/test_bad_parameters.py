@@ -11,12 +11,14 @@ that JSON lines file for ``tools/reliability_report.py``.
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 import json
 import math
 import os
 from pathlib import Path
 import random
+import subprocess
 import time
 from typing import TYPE_CHECKING
 
@@ -25,6 +27,7 @@ from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 
 from hrbr_fuzzy_nav.closed_loop import NodeProcess, ros_environment, stop_process
+from hrbr_fuzzy_nav.ros_domain import reserve_domain_id
 
 if TYPE_CHECKING:
     from collections.abc import Iterator
@@ -112,7 +115,8 @@ def start_results(
     """
     folder = tmp_path_factory.mktemp('bad_start')
     (folder / 'random.bin').write_bytes(RANDOM_BYTES)
-    env = ros_environment(1 + (os.getpid() * 7 + 101) % 200)
+    domain = reserve_domain_id()
+    env = ros_environment(domain.domain_id)
     paths = {'{random}': str(folder / 'random.bin'), '{missing}': str(folder / 'missing.yaml')}
     processes: dict[int, NodeProcess] = {}
     raws: dict[int, str] = {}
@@ -129,13 +133,15 @@ def start_results(
                 log_dir=log_dir,
                 ros_args=('-p', f'{start.name}:={raw}'),
             )
-        deadline = time.monotonic() + 45.0
-        while time.monotonic() < deadline and any(
-            p.process.poll() is None for p in processes.values()
-        ):
-            time.sleep(0.1)
+        # Twenty Python processes start at once: on a loaded machine that takes a while; the
+        # deadline only bounds a hang, each wait returns when its process exits.
+        deadline = time.monotonic() + 180.0
+        for p in processes.values():
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                p.process.wait(timeout=max(0.0, deadline - time.monotonic()))
     finally:
         codes = {index: stop_process(p.process, timeout_s=5.0) for index, p in processes.items()}
+        domain.release()
     return {
         index: (
             _observe(p.log_path.read_text(encoding='utf-8', errors='replace'), codes[index]),
