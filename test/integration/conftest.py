@@ -9,10 +9,12 @@ stopped with SIGINT, then SIGTERM, then SIGKILL.
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable, Iterator
 import os
 from pathlib import Path
 import time
+import warnings
 
 import pytest
 import rclpy
@@ -70,7 +72,11 @@ class RosGraph:
         return self._node
 
     def spin_for(self, seconds: float) -> None:
-        """Spin the test node for ``seconds``."""
+        """Spin the test node for ``seconds``.
+
+        Only to pace a stimulus (publishing at a rate) or to watch that something does *not*
+        happen; to wait for something, use :meth:`spin_until` or :meth:`wait_for_log`.
+        """
         self.spin_until(lambda: False, timeout_s=seconds)
 
     def spin_until(self, predicate: Callable[[], bool], *, timeout_s: float) -> bool:
@@ -84,7 +90,41 @@ class RosGraph:
             self._executor.spin_once(timeout_sec=0.01)
         return predicate()
 
+    def log_count(self, name: str, marker: str) -> int:
+        """Return how often ``marker`` occurs in node ``name``'s output so far."""
+        return (
+            self.nodes[name].log_path.read_text(encoding='utf-8', errors='replace').count(marker)
+        )
+
+    def wait_for_log(self, name: str, marker: str, *, count: int = 1, timeout_s: float) -> bool:
+        """Spin the test node until node ``name`` has logged ``marker`` ``count`` times.
+
+        The event to wait for when a node reports something only in its log; False when
+        ``timeout_s`` passed first (the caller asserts, with its own message).
+        """
+        return self.spin_until(lambda: self.log_count(name, marker) >= count, timeout_s=timeout_s)
+
+    def foreign_nodes(self) -> list[str]:
+        """Return the nodes in this domain beyond those this graph started.
+
+        Another run in the same domain (cross-talk), or a node killed by the test that
+        discovery has not forgotten yet.
+        """
+        if self._node is None:
+            return []
+        seen = Counter(name for name, _ in self._node.get_node_names_and_namespaces())
+        ours = Counter(node.name for node in self.nodes.values())
+        ours[self._node.get_name()] += 1
+        return sorted(name for name, n in seen.items() if n > ours.get(name, 0))
+
     def close(self) -> None:
+        foreign = self.foreign_nodes()
+        if foreign:  # tells a failure from cross-talk apart from the test's own
+            warnings.warn(
+                f'ROS domain {self.domain_id} also holds {foreign}: another run, or a killed '
+                'node not yet forgotten',
+                stacklevel=1,
+            )
         for node in self.nodes.values():
             stop_process(node.process, timeout_s=5.0)
         if self._executor is not None:

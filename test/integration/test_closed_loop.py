@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import json
 import re
-import time
 from typing import TYPE_CHECKING
 
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
@@ -109,6 +110,14 @@ def test_the_bag_holds_every_message_the_nodes_published(
         lambda m: statuses.append(json.loads(m.data)['state']),  # type: ignore[attr-defined]
         LATCHED,
     )
+    # The test node hears the same two topics, as a witness of what was delivered.
+    heard = {'odom': 0, 'cmd': 0}
+    ros_graph.node.create_subscription(
+        Odometry, 'odometry/filtered', lambda _: heard.__setitem__('odom', heard['odom'] + 1), 1000
+    )
+    ros_graph.node.create_subscription(
+        Twist, 'cmd_vel', lambda _: heard.__setitem__('cmd', heard['cmd'] + 1), 1000
+    )
     ros_graph.start(
         'jackal_sim',
         {
@@ -116,18 +125,22 @@ def test_the_bag_holds_every_message_the_nodes_published(
             'model': 'kinematic',
             'lockstep': True,
             'real_time_factor': 0.0,
-            'wait_for_subscribers': 2,
+            'wait_for_subscribers': 3,  # the controller, the evaluator and this test
         },
     )
     assert ros_graph.spin_until(lambda: 'complete' in statuses, timeout_s=120.0)
     assert ros_graph.stop('jackal_sim') == 0
     assert ros_graph.stop('hrbr_controller') == 0
-    time.sleep(0.5)
-    assert ros_graph.stop('hrbr_evaluator') == 0
     sim_log = ros_graph.nodes['jackal_sim'].log_tail(5)
     controller_log = ros_graph.nodes['hrbr_controller'].log_tail(5)
     published_odom = _reported(sim_log, r'(\d+) odometry messages published')
     published_cmd = _reported(controller_log, r'(\d+) commands published')
+    # Stop the evaluator only once the last messages are delivered (the witness has them all):
+    # a SIGINT ends its recording at once, and what is still queued is not recorded.
+    assert ros_graph.spin_until(
+        lambda: heard == {'odom': published_odom, 'cmd': published_cmd}, timeout_s=30.0
+    ), f'the test node heard {heard} of {published_odom} odometry, {published_cmd} commands'
+    assert ros_graph.stop('hrbr_evaluator') == 0
     data = read_bag(bag)
     assert data.complete
     assert data.counts['/odometry/filtered'] == published_odom

@@ -65,12 +65,28 @@ class Probe:
     def connected(self) -> bool:
         return self.odom.get_subscription_count() > 0 and bool(self.statuses)
 
-    def drive(self, n: int, *, t0_s: float = 0.0, y: float = 0.0, rate_hz: float = 50.0) -> None:
-        """Publish ``n`` poses moving along +x at 2 m/s, ``y`` off the line."""
-        for k in range(n):
+    def drive(self, n: int, *, t0_s: float = 0.0, y: float = 0.0, rate_hz: float = 50.0) -> int:
+        """Publish poses moving along +x at 2 m/s, ``y`` off the line, at ``rate_hz``.
+
+        At least ``n``, and more until the controller has answered one: messages sent before
+        its subscription has matched this publisher are lost, a loaded machine matches late.
+
+        Returns:
+            How many poses were published.
+        """
+        waiting = len(self.statuses)
+        deadline = time.monotonic() + 30.0
+        k = 0
+        while k < n or not any(s['state'] != 'waiting' for s in self.statuses[waiting:]):
+            assert time.monotonic() < deadline, f'no answer to {k} poses: {self.statuses[-1:]}'
             t_s = t0_s + k / rate_hz
             self.odom.publish(_odometry(t_s, 2.0 * t_s, y, 0.0))
             self.graph.spin_for(1.0 / rate_hz)
+            k += 1
+        return k
+
+    def moving(self) -> list[Twist]:
+        return [m for _, m in self.commands if m.linear.x != 0.0]
 
     def state(self) -> str:
         return str(self.statuses[-1]['state']) if self.statuses else ''
@@ -111,9 +127,8 @@ def test_tracks_odometry_and_publishes_the_course(ros_graph: RosGraph, controlle
         (5.0, 0.0),
     ]
     controller.drive(10, y=0.5)  # 0.5 m left of the line: dist_err_line = -0.5 m
-    ros_graph.spin_for(0.2)
-    moving = [m for _, m in controller.commands if m.linear.x != 0.0]
-    assert len(moving) >= 9
+    assert ros_graph.spin_until(lambda: len(controller.moving()) >= 9, timeout_s=10.0)
+    moving = controller.moving()
     assert all(m.linear.x == 2.0 for m in moving)
     assert all(m.angular.z < 0.0 for m in moving), 'left of the line: turn clockwise'
     assert controller.state() == 'running'
@@ -123,14 +138,17 @@ def test_stale_odometry_stops_the_robot_in_time(ros_graph: RosGraph, controller:
     controller.drive(10)
     last_odom = time.monotonic()
     assert ros_graph.spin_until(lambda: controller.state() == 'stopped', timeout_s=3.0)
-    ros_graph.spin_for(0.3)
-    zeros = [t for t, m in controller.commands if t > last_odom and m.linear.x == 0.0]
-    assert zeros, 'no zero command after the odometry stopped'
-    delay_s = zeros[0] - last_odom
+
+    def zeros() -> list[float]:
+        return [t for t, m in controller.commands if t > last_odom and m.linear.x == 0.0]
+
+    assert ros_graph.spin_until(lambda: len(zeros()) >= 3, timeout_s=5.0), (
+        f'{len(zeros())} zero commands after the odometry stopped: the stop is sent 3 times'
+    )
+    delay_s = zeros()[0] - last_odom
     # odom_timeout 0.5 s + one watchdog period 0.05 s, plus scheduling slack for a loaded CI.
     assert delay_s < 0.5 + 0.05 + 0.1, f'stopped {delay_s:.3f} s after the last odometry'
     assert 'odometry timeout' in controller.statuses[-1]['reason']
-    assert len(zeros) >= 3, 'the stop is sent more than once'
 
 
 def test_bad_odometry_never_produces_a_nan_and_is_logged_once(
@@ -144,12 +162,15 @@ def test_bad_odometry_never_produces_a_nan_and_is_logged_once(
         zero_q.pose.pose.orientation.w = 0.0
         controller.odom.publish(zero_q)
         ros_graph.spin_for(0.02)
-    ros_graph.spin_for(0.3)
-    assert controller.state() == 'stopped'
+    # The last message is bad: the controller ends stopped, its stop the last command.
+    assert ros_graph.spin_until(
+        lambda: controller.state() == 'stopped' and controller.commands[-1][1].linear.x == 0.0,
+        timeout_s=10.0,
+    ), f'not stopped: {controller.statuses[-1:]}'
+    assert ros_graph.wait_for_log('hrbr_controller', 'bad odometry ignored', timeout_s=10.0)
     assert all(
         math.isfinite(m.linear.x) and math.isfinite(m.angular.z) for _, m in controller.commands
     )
-    assert controller.commands[-1][1].linear.x == 0.0
     log = ros_graph.nodes['hrbr_controller'].log_tail(200)
     assert log.count('bad odometry ignored') == 1, log
 
@@ -184,10 +205,11 @@ def test_completion_and_sigint_stop_the_robot(ros_graph: RosGraph, controller: P
     process = ros_graph.nodes['hrbr_controller'].process
     process.send_signal(signal.SIGINT)
     assert process.wait(timeout=20) == 0
-    ros_graph.spin_for(0.3)
-    assert len(controller.commands) > n, 'a stop is sent on shutdown'
+    assert ros_graph.spin_until(lambda: len(controller.commands) > n, timeout_s=5.0), (
+        'a stop is sent on shutdown'
+    )
     assert all(m.linear.x == 0.0 for _, m in controller.commands[n:])
-    assert controller.statuses[-1]['state'] == 'stopped'
+    assert ros_graph.spin_until(lambda: controller.state() == 'stopped', timeout_s=5.0)
     assert 'SIGINT' in controller.statuses[-1]['reason']
 
 
@@ -215,9 +237,14 @@ def test_the_jackal_jazzy_parameter_file_drives_a_namespaced_robot(ros_graph: Ro
     got: list[TwistStamped] = []
     node.create_subscription(TwistStamped, '/j100_0000/cmd_vel', got.append, 100)
     assert ros_graph.spin_until(lambda: odom.get_subscription_count() > 0, timeout_s=20.0)
-    for k in range(5):
+    k = 0
+
+    def answered() -> bool:  # one pose per 20 ms until five are answered
+        nonlocal k
         odom.publish(_odometry(k * 0.02, 0.04 * k, 0.0, 0.0))
-        ros_graph.spin_for(0.02)
-    assert ros_graph.spin_until(lambda: len(got) >= 5, timeout_s=5.0)
+        k += 1
+        return ros_graph.spin_until(lambda: len(got) >= 5, timeout_s=0.02)
+
+    assert ros_graph.spin_until(answered, timeout_s=30.0), f'{len(got)} answers to {k} poses'
     assert got[-1].header.frame_id == 'base_link'
     assert got[-1].twist.linear.x == 2.0

@@ -122,13 +122,19 @@ def test_simulator_sigkill_stops_the_robot_and_keeps_a_readable_bag(
     )
     first_zero = min(t for t, m in watch.commands if t > killed and m.linear.x == 0.0)
     delay_s = first_zero - killed
-    ros_graph.spin_for(0.3)
+    # The stop is sent several times, and the status comes on its own topic.
+    assert ros_graph.spin_until(
+        lambda: (
+            watch.statuses[-1]['state'] == 'stopped'
+            and sum(t > first_zero for t, _ in watch.commands) >= 2
+        ),
+        timeout_s=5.0,
+    ), f'status {watch.statuses[-1:]}, {len(watch.commands)} commands'
     after = [m for t, m in watch.commands if t > first_zero]
     # odom_timeout 0.5 s + one watchdog period 0.05 s (+ slack for a loaded machine).
     assert delay_s < 0.5 + 0.05 + 0.1, f'zero command {delay_s:.3f} s after the kill'
     assert all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in after)
     status = watch.statuses[-1]
-    assert status['state'] == 'stopped'
     assert 'odometry timeout' in status['reason']
     assert ros_graph.stop('hrbr_evaluator') == 0
     score = json.loads((bag / 'score.json').read_text(encoding='utf-8'))
@@ -160,12 +166,13 @@ def test_controller_sigkill_brings_the_vehicle_to_rest_and_the_bag_keeps_everyth
     controller.send_signal(signal.SIGKILL)
     killed = time.monotonic()
     controller.wait(timeout=10)
-    ros_graph.spin_for(0.2)
-    sent_before_kill = len(watch.commands)
-    assert sent_before_kill >= n_commands
     assert ros_graph.spin_until(lambda: watch.speed() < 0.05, timeout_s=3.0), (
         f'still moving at {watch.speed():.3f} m/s 3 s after the kill'
     )
+    # At rest: the simulator has timed out the last command, so every command the controller
+    # sent before it died has been delivered (to the test node too); none can follow.
+    sent_before_kill = len(watch.commands)
+    assert sent_before_kill >= n_commands
     rest = next(
         t
         for t, m in watch.odometry
@@ -257,7 +264,8 @@ def test_evaluator_sigkill_leaves_a_bag_the_scorer_still_reads(
 
     bag = tmp_path / 'bag'
     watch = _start_loop(ros_graph, bag)
-    ros_graph.spin_for(3.0)  # several MCAP chunks
+    n = len(watch.odometry)  # 3 s more of odometry at 50 Hz: several MCAP chunks
+    assert ros_graph.spin_until(lambda: len(watch.odometry) >= n + 150, timeout_s=60.0)
     evaluator = ros_graph.nodes['hrbr_evaluator'].process
     evaluator.send_signal(signal.SIGKILL)
     evaluator.wait(timeout=10)
@@ -295,11 +303,29 @@ def test_bad_odometry_streams_never_yield_a_nan_and_each_case_logs_once(
         return msg
 
     t = 0.0
-    for _ in range(20):  # good odometry, then a gap longer than odom_timeout
+
+    def good() -> None:
+        nonlocal t
         t += 0.02
         pub.publish(odom(t, 2.0 * t))
+
+    def tracking() -> bool:  # publishes one good message per 20 ms while it is polled
+        if not watch.statuses or watch.statuses[-1]['state'] != 'running':
+            good()
+            ros_graph.spin_for(0.02)
+        return bool(watch.statuses) and watch.statuses[-1]['state'] == 'running'
+
+    # Good odometry until the controller tracks it (the first messages may go out before it
+    # has matched this publisher), then silence longer than odom_timeout: it must stop.
+    assert ros_graph.spin_until(tracking, timeout_s=30.0), f'not tracking: {watch.statuses[-1:]}'
+    for _ in range(5):
+        good()
         ros_graph.spin_for(0.02)
-    ros_graph.spin_for(0.8)
+    assert ros_graph.spin_until(
+        lambda: watch.statuses[-1]['state'] == 'stopped', timeout_s=10.0
+    ), f'no stop after the odometry went silent: {watch.statuses[-1:]}'
+    assert 'odometry timeout' in watch.statuses[-1]['reason']
+    assert ros_graph.wait_for_log('hrbr_controller', 'odometry timeout', timeout_s=10.0)
     bad_phase_start = time.monotonic()
     for k in range(20):  # duplicated and out-of-order stamps, NaN fields, zero quaternions
         t += 0.02
@@ -311,7 +337,20 @@ def test_bad_odometry_streams_never_yield_a_nan_and_each_case_logs_once(
         pub.publish(odom(t + 0.003, 2.0 * t, qw=0.0))
         t += 0.004 if k % 2 else 0.0
         ros_graph.spin_for(0.02)
-    ros_graph.spin_for(0.5)
+    for marker in ('ignored (', 'bad odometry ignored'):
+        assert ros_graph.wait_for_log('hrbr_controller', marker, timeout_s=20.0), marker
+    # The stream ends on a zero quaternion, then silence: the controller ends stopped, and its
+    # stop is the last command; cmd_vel is reliable and in order, so once the stop is here
+    # every answer to the bad phase is too.
+    assert ros_graph.spin_until(
+        lambda: (
+            watch.statuses[-1]['state'] == 'stopped'
+            and bool(watch.commands)
+            and watch.commands[-1][1].linear.x == 0.0
+            and watch.commands[-1][1].angular.z == 0.0
+        ),
+        timeout_s=10.0,
+    ), f'not stopped at the end: {watch.statuses[-1:]}'
     assert watch.commands, 'the controller never answered'
     assert all(math.isfinite(m.linear.x) and math.isfinite(m.angular.z) for _, m in watch.commands)
     log = ros_graph.nodes['hrbr_controller'].log_tail(400)

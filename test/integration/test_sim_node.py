@@ -45,8 +45,9 @@ def test_real_time_odometry_rate_and_command_response(ros_graph: RosGraph) -> No
     got: list[Odometry] = []
     ros_graph.node.create_subscription(Odometry, 'odometry/filtered', got.append, 100)
     assert ros_graph.spin_until(lambda: len(got) > 5, timeout_s=20.0), 'no odometry'
+    # 100 messages (2 s at 50 Hz): the rate from their arrival times, however long they take.
     start_count, start_wall = len(got), time.monotonic()
-    ros_graph.spin_for(2.0)
+    assert ros_graph.spin_until(lambda: len(got) >= start_count + 100, timeout_s=30.0)
     rate_hz = (len(got) - start_count) / (time.monotonic() - start_wall)
     assert 45.0 <= rate_hz <= 55.0, f'odometry at {rate_hz:.1f} Hz, configured 50 Hz'
     steps = [b - a for a, b in zip(map(_stamp_s, got), map(_stamp_s, got[1:]), strict=False)]
@@ -56,12 +57,21 @@ def test_real_time_odometry_rate_and_command_response(ros_graph: RosGraph) -> No
     for covariance in (got[-1].pose.covariance, got[-1].twist.covariance):
         assert [covariance[7 * i] for i in range(6)] == [1e-6] * 6  # the diagonal
     pub = ros_graph.node.create_publisher(Twist, 'cmd_vel', 10)
-    deadline = time.monotonic() + 1.5
-    while time.monotonic() < deadline:
+    assert ros_graph.spin_until(lambda: pub.get_subscription_count() > 0, timeout_s=20.0)
+    # 1 m/s, repeated every 50 ms (within cmd_timeout), for 1.5 s of simulated time from the
+    # last odometry before the first command: a loaded machine may stretch it in wall time.
+    n = len(got)
+    first_command_s = _stamp_s(got[-1])
+
+    def commanded_for_1_5_s() -> bool:
         pub.publish(_twist(1.0, 0.0))
         ros_graph.spin_for(0.05)
+        return _stamp_s(got[-1]) - first_command_s >= 1.5
+
+    assert ros_graph.spin_until(commanded_for_1_5_s, timeout_s=60.0), 'no odometry'
     speed = got[-1].twist.twist.linear.x
     assert 0.9 < speed <= 1.0 + 1e-9, f'speed {speed:.3f} m/s after 1.5 s at 1 m/s'
+    assert all(m.twist.twist.linear.x <= 1.0 + 1e-9 for m in got[n:])
 
 
 def test_lockstep_waits_for_each_command(ros_graph: RosGraph) -> None:
@@ -104,10 +114,13 @@ def test_reset_service_returns_to_the_start_and_time_zero(ros_graph: RosGraph) -
     ros_graph.node.create_subscription(Odometry, 'odometry/filtered', got.append, 100)
     pub = ros_graph.node.create_publisher(Twist, 'cmd_vel', 10)
     assert ros_graph.spin_until(lambda: len(got) > 3, timeout_s=20.0)
-    for _ in range(20):
+
+    def driven_half_a_metre() -> bool:  # 2 m/s, repeated every 50 ms (within cmd_timeout)
         pub.publish(_twist(2.0, 0.0))
         ros_graph.spin_for(0.05)
-    assert got[-1].pose.pose.position.x > 0.5
+        return got[-1].pose.pose.position.x > 0.5
+
+    assert ros_graph.spin_until(driven_half_a_metre, timeout_s=60.0), 'the robot did not move'
     response = _call(ros_graph, Trigger, '/jackal_sim/reset', Trigger.Request())
     assert response.success
     n = len(got)
@@ -142,9 +155,14 @@ def test_non_finite_commands_are_never_integrated(ros_graph: RosGraph) -> None:
     ros_graph.node.create_subscription(Odometry, 'odometry/filtered', got.append, 100)
     pub = ros_graph.node.create_publisher(Twist, 'cmd_vel', 10)
     assert ros_graph.spin_until(lambda: len(got) > 3, timeout_s=20.0)
+    assert ros_graph.spin_until(lambda: pub.get_subscription_count() > 0, timeout_s=20.0)
     for _ in range(20):
         pub.publish(_twist(math.nan, 1.0))
         ros_graph.spin_for(0.02)
+    assert ros_graph.wait_for_log('jackal_sim', 'non-finite command rejected', timeout_s=20.0)
+    # Odometry from at least 0.1 s of simulated time after the warning: nothing integrated.
+    n = len(got)
+    assert ros_graph.spin_until(lambda: len(got) >= n + 5, timeout_s=20.0)
     assert all(math.isfinite(m.pose.pose.position.x) for m in got)
     assert got[-1].pose.pose.position.x == pytest.approx(0.0, abs=1e-12)
     assert node.log_tail(50).count('non-finite command rejected') == 1, 'warned once'
