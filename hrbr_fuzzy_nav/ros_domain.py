@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import itertools
 import os
 from pathlib import Path
 import tempfile
@@ -30,6 +31,8 @@ FIRST_DOMAIN_ID = 1
 """The lowest id handed out (0, the ROS default, is left to other software)."""
 LAST_DOMAIN_ID = 101
 """The highest id whose DDS ports stay below Linux's ephemeral port range."""
+
+_RESERVATIONS = itertools.count()
 
 
 class DomainReservation:
@@ -102,7 +105,9 @@ def reserve_domain_id(
     """Reserve the first free ROS domain id in [first, last], scanning from a pid offset.
 
     The scan starts at an offset derived from the process id, so that concurrent runs rarely
-    contend for the same lock; whichever id is returned, no other holder has it.
+    contend for the same lock, and moves on by one with each reservation of the process, so
+    that a test does not reuse the domain the previous test has just left (where discovery may
+    still remember a node it killed). Whichever id is returned, no other holder has it.
 
     Args:
         first: lowest id to hand out.
@@ -117,7 +122,7 @@ def reserve_domain_id(
     """
     folder = Path(tempfile.gettempdir()) if lock_dir is None else lock_dir
     count = last - first + 1
-    offset = os.getpid() % count
+    offset = (os.getpid() + next(_RESERVATIONS)) % count
     for k in range(count):
         domain_id = first + (offset + k) % count
         path = folder / f'hrbr_fuzzy_nav-ros-domain-{domain_id}.lock'

@@ -14,6 +14,7 @@ from collections.abc import Callable, Iterator
 import os
 from pathlib import Path
 import time
+from typing import Any
 import warnings
 
 import pytest
@@ -89,6 +90,36 @@ class RosGraph:
                 return True
             self._executor.spin_once(timeout_sec=0.01)
         return predicate()
+
+    def call_idempotent(
+        self,
+        srv_type: type,
+        name: str,
+        request: object,
+        *,
+        timeout_s: float = 60.0,
+        attempt_s: float = 10.0,
+    ) -> Any:  # noqa: ANN401 - the service's response type
+        """Call service ``name`` and return its response, asking again if none comes.
+
+        A response can be lost when the server answers before its reply writer has matched
+        this client (discovery is slow on a loaded machine), so an unanswered request is sent
+        again every ``attempt_s`` until ``timeout_s``. Only for requests that may be applied
+        twice (setting parameters; not a reset).
+        """
+        client = self.node.create_client(srv_type, name)
+        try:
+            assert client.wait_for_service(timeout_sec=timeout_s), f'{name} not available'
+            deadline = time.monotonic() + timeout_s
+            while True:
+                future = client.call_async(request)
+                remaining = deadline - time.monotonic()
+                if self.spin_until(future.done, timeout_s=max(0.0, min(attempt_s, remaining))):
+                    return future.result()
+                client.remove_pending_request(future)
+                assert time.monotonic() < deadline, f'{name} did not answer in {timeout_s:g} s'
+        finally:
+            self.node.destroy_client(client)
 
     def log_count(self, name: str, marker: str) -> int:
         """Return how often ``marker`` occurs in node ``name``'s output so far."""

@@ -139,9 +139,14 @@ def _try_pause(loop: Loop, graph: RosGraph) -> bool:
     )
     states = len(loop.states)
     loop.call('/hrbr_controller/reset')
-    loop.wait_state('waiting', since=states, timeout_s=10.0)
+    # The reset publishes ``waiting``. The status is latched with depth 1, so when a stale
+    # message makes the controller run at once, this node may only ever see ``running`` (or
+    # even ``complete``): wait for whichever status comes first.
+    assert graph.spin_until(lambda: len(loop.states) > states, timeout_s=10.0), (
+        'no status after the controller reset'
+    )
     graph.spin_for(PAUSE_CHECK_S)
-    if 'running' not in loop.states[states:]:
+    if set(loop.states[states:]) == {'waiting'}:
         return True
     # A message published before the reset reached the controller after it: the loop is
     # driving an unrecorded lap from the start pose. Let it finish.

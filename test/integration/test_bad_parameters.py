@@ -247,14 +247,11 @@ READY = {
 def _set_parameters(
     graph: RosGraph, node: str, values: list[tuple[str, object]]
 ) -> list[tuple[bool, str]]:
-    client = graph.node.create_client(SetParameters, f'/{node}/set_parameters')
-    assert client.wait_for_service(timeout_sec=15.0)
     request = SetParameters.Request(
         parameters=[Parameter(name=name, value=_value(value)) for name, value in values]
     )
-    future = client.call_async(request)
-    assert graph.spin_until(future.done, timeout_s=15.0)
-    return [(r.successful, r.reason) for r in future.result().results]
+    response = graph.call_idempotent(SetParameters, f'/{node}/set_parameters', request)
+    return [(r.successful, r.reason) for r in response.results]
 
 
 def test_bad_parameters_at_run_time_are_refused_naming_the_parameter(

@@ -102,11 +102,10 @@ def _set(graph: RosGraph, **values: object) -> Any:  # noqa: ANN401 - rcl_interf
         else:
             pv = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=str(value))
         params.append(Parameter(name=name, value=pv))
-    client = graph.node.create_client(SetParameters, '/hrbr_controller/set_parameters')
-    assert client.wait_for_service(timeout_sec=10.0)
-    future = client.call_async(SetParameters.Request(parameters=params))
-    assert graph.spin_until(future.done, timeout_s=10.0)
-    return future.result().results[0]
+    request = SetParameters.Request(parameters=params)
+    return graph.call_idempotent(
+        SetParameters, '/hrbr_controller/set_parameters', request
+    ).results[0]
 
 
 @pytest.fixture

@@ -135,7 +135,8 @@ def test_bad_parameters_are_refused_with_a_reason(ros_graph: RosGraph) -> None:
 
     def set_param(name: str, value: ParameterValue) -> Any:  # noqa: ANN401
         request = SetParameters.Request(parameters=[Parameter(name=name, value=value)])
-        return _call(ros_graph, SetParameters, '/jackal_sim/set_parameters', request).results[0]
+        service = '/jackal_sim/set_parameters'
+        return ros_graph.call_idempotent(SetParameters, service, request).results[0]
 
     negative = ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=-1.0)
     result = set_param('real_time_factor', negative)

@@ -81,3 +81,10 @@ def test_a_given_id_is_passed_through_unlocked() -> None:
     given = DomainReservation.given(42)
     assert (given.domain_id, given.lock_path, given.held) == (42, None, False)
     given.release()
+
+
+def test_the_next_reservation_does_not_reuse_the_id_just_released(tmp_path: Path) -> None:
+    with reserve_domain_id(first=30, last=39, lock_dir=tmp_path) as first:
+        pass
+    with reserve_domain_id(first=30, last=39, lock_dir=tmp_path) as second:
+        assert second.domain_id != first.domain_id
