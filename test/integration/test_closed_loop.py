@@ -103,6 +103,16 @@ def test_the_bag_holds_every_message_the_nodes_published(
     )
     ros_graph.start('hrbr_controller', {**course, 'law': 'hrbr_fuzzy'}, ready='law ')
     ros_graph.nodes['hrbr_evaluator'].wait_for('matched /cmd_vel')
+    # The test node hears the same two topics, as a witness of what was delivered.
+    heard = {'odom': 0, 'cmd': 0}
+
+    def count(key: str) -> None:
+        heard[key] += 1
+
+    ros_graph.node.create_subscription(
+        Odometry, 'odometry/filtered', lambda _: count('odom'), 1000
+    )
+    cmd_vel = ros_graph.node.create_subscription(Twist, 'cmd_vel', lambda _: count('cmd'), 1000)
     statuses: list[str] = []
     ros_graph.node.create_subscription(
         String,
@@ -110,13 +120,10 @@ def test_the_bag_holds_every_message_the_nodes_published(
         lambda m: statuses.append(json.loads(m.data)['state']),  # type: ignore[attr-defined]
         LATCHED,
     )
-    # The test node hears the same two topics, as a witness of what was delivered.
-    heard = {'odom': 0, 'cmd': 0}
-    ros_graph.node.create_subscription(
-        Odometry, 'odometry/filtered', lambda _: heard.__setitem__('odom', heard['odom'] + 1), 1000
-    )
-    ros_graph.node.create_subscription(
-        Twist, 'cmd_vel', lambda _: heard.__setitem__('cmd', heard['cmd'] + 1), 1000
+    # The latched status (its reader made after the cmd_vel one) arrives once the controller
+    # knows this node's readers: from then on the witness hears every command.
+    assert ros_graph.spin_until(
+        lambda: bool(statuses) and cmd_vel.get_publisher_count() > 0, timeout_s=30.0
     )
     ros_graph.start(
         'jackal_sim',

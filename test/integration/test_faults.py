@@ -53,7 +53,7 @@ class Watch:
         self.odometry: list[tuple[float, Odometry]] = []
         self.statuses: list[dict[str, Any]] = []
         self.errors: list[list[float]] = []
-        node.create_subscription(
+        self.cmd_vel = node.create_subscription(
             Twist, 'cmd_vel', lambda m: self.commands.append((time.monotonic(), m)), 1000
         )
         node.create_subscription(
@@ -100,6 +100,13 @@ def _start_loop(
     graph.start('hrbr_controller', {'course': course, 'law': 'hrbr_fuzzy'}, ready='law ')
     graph.nodes['hrbr_evaluator'].wait_for('matched /cmd_vel')
     watch = Watch(graph)
+    # Before any command goes out, the controller must know this node's cmd_vel reader, or the
+    # first commands reach the bag and not the test. The latched status, whose reader was
+    # created after the cmd_vel reader, arrives only once the controller has matched it, and
+    # discovery announces a node's readers in order.
+    assert graph.spin_until(
+        lambda: bool(watch.statuses) and watch.cmd_vel.get_publisher_count() > 0, timeout_s=30.0
+    ), 'the controller and the test node did not discover each other'
     graph.start(
         'jackal_sim',
         {'course': course, 'model': model, 'real_time_factor': 1.0, 'wait_for_subscribers': 3},
