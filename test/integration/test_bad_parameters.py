@@ -263,7 +263,12 @@ def test_bad_parameters_at_run_time_are_refused_naming_the_parameter(
     parameters: dict[str, dict[str, object]] = {
         'hrbr_controller': {'course': 'line_offset_1m'},
         'jackal_sim': {'model': 'kinematic', 'real_time_factor': 1.0},
-        'hrbr_evaluator': {'bag_path': str(tmp_path / 'bag'), 'course': 'line_offset_1m'},
+        # The loop drives the 5 m course in about 2 s; the evaluator must outlive it.
+        'hrbr_evaluator': {
+            'bag_path': str(tmp_path / 'bag'),
+            'course': 'line_offset_1m',
+            'stop_on_complete': False,
+        },
     }
     for node, values in parameters.items():
         ros_graph.start(node, values)
