@@ -1,18 +1,21 @@
 """Fixtures for tests with real ROS 2 processes: a private domain, node processes, a test node.
 
-Every test gets its own ``ROS_DOMAIN_ID`` with discovery on localhost, so parallel runs cannot
-cross-talk. Nodes are the installed executables started with ``subprocess`` (launch_testing is
-not installable from the package index here); they are stopped with SIGINT, then SIGTERM,
-then SIGKILL.
+Every test reserves its own ``ROS_DOMAIN_ID`` (:mod:`hrbr_fuzzy_nav.ros_domain`: an exclusive
+lock held until the test's processes are stopped) with discovery on localhost, so parallel runs
+on one machine cannot cross-talk. Nodes are the installed executables started with
+``subprocess`` (launch_testing is not installable from the package index here); they are
+stopped with SIGINT, then SIGTERM, then SIGKILL.
 """
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable, Iterator
-import itertools
 import os
 from pathlib import Path
 import time
+from typing import Any
+import warnings
 
 import pytest
 import rclpy
@@ -21,20 +24,15 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 from hrbr_fuzzy_nav.closed_loop import NodeProcess, ros_environment, stop_process
-
-_DOMAINS = itertools.count()
-
-
-def _domain_id() -> int:
-    # 1..200, spread by process so that two suites on one machine rarely meet.
-    return 1 + (os.getpid() * 7 + next(_DOMAINS)) % 200
+from hrbr_fuzzy_nav.ros_domain import reserve_domain_id
 
 
 class RosGraph:
     """The processes of one test, in one ROS domain, plus an in-test rclpy node."""
 
     def __init__(self, tmp_path: Path) -> None:
-        self.domain_id = _domain_id()
+        self._domain = reserve_domain_id()
+        self.domain_id = self._domain.domain_id
         self.env = ros_environment(self.domain_id)
         self.log_dir = tmp_path
         self.nodes: dict[str, NodeProcess] = {}
@@ -75,7 +73,11 @@ class RosGraph:
         return self._node
 
     def spin_for(self, seconds: float) -> None:
-        """Spin the test node for ``seconds``."""
+        """Spin the test node for ``seconds``.
+
+        Only to pace a stimulus (publishing at a rate) or to watch that something does *not*
+        happen; to wait for something, use :meth:`spin_until` or :meth:`wait_for_log`.
+        """
         self.spin_until(lambda: False, timeout_s=seconds)
 
     def spin_until(self, predicate: Callable[[], bool], *, timeout_s: float) -> bool:
@@ -89,7 +91,71 @@ class RosGraph:
             self._executor.spin_once(timeout_sec=0.01)
         return predicate()
 
+    def call_idempotent(
+        self,
+        srv_type: type,
+        name: str,
+        request: object,
+        *,
+        timeout_s: float = 60.0,
+        attempt_s: float = 10.0,
+    ) -> Any:  # noqa: ANN401 - the service's response type
+        """Call service ``name`` and return its response, asking again if none comes.
+
+        A response can be lost when the server answers before its reply writer has matched
+        this client (discovery is slow on a loaded machine), so an unanswered request is sent
+        again every ``attempt_s`` until ``timeout_s``. Only for requests that may be applied
+        twice (setting parameters; not a reset).
+        """
+        client = self.node.create_client(srv_type, name)
+        try:
+            assert client.wait_for_service(timeout_sec=timeout_s), f'{name} not available'
+            deadline = time.monotonic() + timeout_s
+            while True:
+                future = client.call_async(request)
+                remaining = deadline - time.monotonic()
+                if self.spin_until(future.done, timeout_s=max(0.0, min(attempt_s, remaining))):
+                    return future.result()
+                client.remove_pending_request(future)
+                assert time.monotonic() < deadline, f'{name} did not answer in {timeout_s:g} s'
+        finally:
+            self.node.destroy_client(client)
+
+    def log_count(self, name: str, marker: str) -> int:
+        """Return how often ``marker`` occurs in node ``name``'s output so far."""
+        return (
+            self.nodes[name].log_path.read_text(encoding='utf-8', errors='replace').count(marker)
+        )
+
+    def wait_for_log(self, name: str, marker: str, *, count: int = 1, timeout_s: float) -> bool:
+        """Spin the test node until node ``name`` has logged ``marker`` ``count`` times.
+
+        The event to wait for when a node reports something only in its log; False when
+        ``timeout_s`` passed first (the caller asserts, with its own message).
+        """
+        return self.spin_until(lambda: self.log_count(name, marker) >= count, timeout_s=timeout_s)
+
+    def foreign_nodes(self) -> list[str]:
+        """Return the nodes in this domain beyond those this graph started.
+
+        Another run in the same domain (cross-talk), or a node killed by the test that
+        discovery has not forgotten yet.
+        """
+        if self._node is None:
+            return []
+        seen = Counter(name for name, _ in self._node.get_node_names_and_namespaces())
+        ours = Counter(node.name for node in self.nodes.values())
+        ours[self._node.get_name()] += 1
+        return sorted(name for name, n in seen.items() if n > ours.get(name, 0))
+
     def close(self) -> None:
+        foreign = self.foreign_nodes()
+        if foreign:  # tells a failure from cross-talk apart from the test's own
+            warnings.warn(
+                f'ROS domain {self.domain_id} also holds {foreign}: another run, or a killed '
+                'node not yet forgotten',
+                stacklevel=1,
+            )
         for node in self.nodes.values():
             stop_process(node.process, timeout_s=5.0)
         if self._executor is not None:
@@ -98,6 +164,7 @@ class RosGraph:
             self._node.destroy_node()
         if self._context is not None:
             self._context.try_shutdown()
+        self._domain.release()
 
 
 @pytest.fixture
