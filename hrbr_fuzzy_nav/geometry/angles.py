@@ -39,6 +39,9 @@ def wrap_to_pi(angle: float | FloatArray) -> float | FloatArray:
     if isinstance(angle, np.ndarray):
         values = np.asarray(angle, dtype=np.float64)
         in_range = (values > -math.pi) & (values <= math.pi)
+        if in_range.all():  # the common case, in half the array operations
+            unchanged: FloatArray = values.copy()
+            return unchanged
         with np.errstate(invalid='ignore'):
             wrapped = math.pi - np.mod(math.pi - values, _TWO_PI)
         wrapped = np.where(wrapped <= -math.pi, math.pi, wrapped)

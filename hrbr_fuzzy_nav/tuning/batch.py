@@ -179,18 +179,22 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
     completed = np.zeros(size, dtype=bool)
     aborted = np.zeros(size, dtype=bool)
     steps_taken = 0
+    moving = np.full(size, speed)
     for step in range(max_steps + 1):
         x, y, yaw = state.x_m, state.y_m, state.yaw_rad
         tracked = tracker.update(x, y, yaw)
         complete = tracked.complete
         if fis is not None:
-            raw = np.where(complete, 0.0, fis.evaluate(tracked.fis_inputs()))
+            raw = fis.evaluate(tracked.fis_inputs())
             omega = np.maximum(-max_angular_velocity, np.minimum(max_angular_velocity, raw))
         else:
             assert pursuit is not None  # noqa: S101 - one of the two laws is set
             omega = pursuit.compute(x, y, yaw)
-        omega = np.where(complete, 0.0, omega)
-        linear = np.where(complete, 0.0, speed)
+        if complete.any():
+            omega = np.where(complete, 0.0, omega)
+            linear = np.where(complete, 0.0, speed)
+        else:
+            linear = moving
         errors[step] = tracked.dist_err_line
         xs[step] = x
         ys[step] = y
@@ -207,9 +211,12 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
         if abort_error_m is not None:
             bad = active & ~complete & (np.abs(tracked.dist_err_line) > abort_error_m)
             aborted |= bad
-            newly = newly | bad
-        last = np.where(newly, step, last)
-        if not np.any(last < 0) or step == max_steps:
+            newly |= bad
+        if newly.any():
+            last = np.where(newly, step, last)
+            if not (last < 0).any():
+                break
+        if step == max_steps:
             break
         state = plant.step(linear, omega, period_s)
     last = np.where(last < 0, steps_taken - 1, last)

@@ -64,47 +64,54 @@ def _wrap_difference(angle: FloatArray) -> FloatArray:
 
 
 class TrackedErrors:
-    """The five error signals and the tracker state of N candidates (arrays of shape (N,))."""
+    """The five error signals and the tracker state of N candidates (arrays of shape (N,)).
 
-    __slots__ = (
-        'complete',
-        'dist_err_line',
-        'dist_err_target',
-        'segment',
-        'theta_far',
-        'theta_lookahead',
-        'theta_near',
-    )
+    ``dist_err_line``, ``segment`` and ``complete`` are computed by the update; the angles and
+    ``dist_err_target`` (which pure pursuit does not need) on first use, all five at once.
+    """
 
-    def __init__(  # noqa: PLR0917 - a record of seven arrays
+    __slots__ = ('_inputs', '_pose', '_tracker', 'complete', 'dist_err_line', 'segment')
+
+    def __init__(
         self,
+        tracker: BatchTracker,
+        pose: tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray],
         dist_err_line: FloatArray,
-        theta_far: FloatArray,
-        theta_near: FloatArray,
-        theta_lookahead: FloatArray,
-        dist_err_target: FloatArray,
         segment: IntArray,
         complete: BoolArray,
     ) -> None:
+        self._tracker = tracker
+        self._pose = pose  # rx, ry, yaw and the projection px, py
+        self._inputs: FloatArray | None = None
         self.dist_err_line = dist_err_line
-        self.theta_far = theta_far
-        self.theta_near = theta_near
-        self.theta_lookahead = theta_lookahead
-        self.dist_err_target = dist_err_target
         self.segment = segment
         self.complete = complete
 
     def fis_inputs(self) -> FloatArray:
         """Return the FIS inputs (N, 5) in the controller's order (``as_fis_inputs``)."""
-        return np.column_stack(
-            (
-                self.dist_err_line,
-                self.theta_far,
-                self.theta_near,
-                self.theta_lookahead,
-                self.dist_err_target,
-            )
-        )
+        if self._inputs is None:
+            self._inputs = self._tracker.signals(self.segment, self.dist_err_line, *self._pose)
+        return self._inputs
+
+    @property
+    def theta_far(self) -> FloatArray:
+        """θ_far [rad]."""
+        return self.fis_inputs()[:, 1]
+
+    @property
+    def theta_near(self) -> FloatArray:
+        """θ_near [rad]."""
+        return self.fis_inputs()[:, 2]
+
+    @property
+    def theta_lookahead(self) -> FloatArray:
+        """θ_lookahead [rad]."""
+        return self.fis_inputs()[:, 3]
+
+    @property
+    def dist_err_target(self) -> FloatArray:
+        """dist_err_target [m]."""
+        return self.fis_inputs()[:, 4]
 
 
 class BatchTracker:
@@ -156,45 +163,59 @@ class BatchTracker:
         self.segment = np.zeros(self.size, dtype=np.int64)
         self.complete = np.zeros(self.size, dtype=bool)
 
-    def _progress(self, index: IntArray, rx: FloatArray, ry: FloatArray) -> FloatArray:
-        ax, ay = self._ax[index], self._ay[index]
-        dx, dy = self._dx[index], self._dy[index]
-        progress: FloatArray = ((rx - ax) * dx + (ry - ay) * dy) / self._len_sq[index]
-        return progress
-
     def update(self, rx: FloatArray, ry: FloatArray, yaw: FloatArray) -> TrackedErrors:
         """Advance each candidate's segment for its pose and return the error signals."""
         index = self.segment
-        s = self._progress(index, rx, ry)
+        ax, ay = self._ax[index], self._ay[index]
+        dx, dy = self._dx[index], self._dy[index]
+        ex, ey = rx - ax, ry - ay
+        s = (ex * dx + ey * dy) / self._len_sq[index]
         while True:
-            advance = (s > 1.0) & ~self.complete
+            advance = s > 1.0
             if not advance.any():
                 break
+            advance &= ~self.complete
             finish = advance & (index >= self._last)
             self.complete = self.complete | finish
             move = advance & ~finish
             if not move.any():
                 break
             index = np.where(move, index + 1, index)
-            s = np.where(move, self._progress(index, rx, ry), s)
+            ax, ay = self._ax[index], self._ay[index]
+            dx, dy = self._dx[index], self._dy[index]
+            ex, ey = rx - ax, ry - ay
+            s = np.where(move, (ex * dx + ey * dy) / self._len_sq[index], s)
         self.segment = index
-        ax, ay = self._ax[index], self._ay[index]
-        bx, by = self._bx[index], self._by[index]
-        dx, dy = self._dx[index], self._dy[index]
         px, py = ax + s * dx, ay + s * dy
-        cross = (rx - ax) * dy - (ry - ay) * dx
-        dist_err_line = np.where(cross != 0.0, np.copysign(np.hypot(rx - px, ry - py), cross), 0.0)
+        cross = ex * dy - ey * dx
+        dist_err_line: FloatArray = np.where(
+            cross != 0.0, np.copysign(np.hypot(rx - px, ry - py), cross), 0.0
+        )
+        return TrackedErrors(self, (rx, ry, yaw, px, py), dist_err_line, index, self.complete)
+
+    def signals(  # noqa: PLR0917 - the state of one update
+        self,
+        index: IntArray,
+        dist_err_line: FloatArray,
+        rx: FloatArray,
+        ry: FloatArray,
+        yaw: FloatArray,
+        px: FloatArray,
+        py: FloatArray,
+    ) -> FloatArray:
+        """Return the five FIS inputs (N, 5) of one update (``TrackedErrors.fis_inputs``)."""
+        bx, by = self._bx[index], self._by[index]
         k = self.far_point_k
         fx, fy = k * px + (1.0 - k) * bx, k * py + (1.0 - k) * by
-        return TrackedErrors(
-            dist_err_line=np.asarray(dist_err_line, dtype=np.float64),
-            theta_far=_wrap_difference(np.arctan2(fy - ry, fx - rx) - yaw),
-            theta_near=_wrap_difference(self._theta_near_base[index] - yaw),
-            theta_lookahead=_wrap_difference(self._theta_look_base[index] - yaw),
-            dist_err_target=np.hypot(bx - rx, by - ry),
-            segment=index,
-            complete=self.complete.copy(),
-        )
+        rows = np.empty((5, self.size))  # one row per input; returned transposed (a view)
+        rows[0] = dist_err_line
+        rows[1] = np.arctan2(fy - ry, fx - rx) - yaw
+        rows[2] = self._theta_near_base[index] - yaw
+        rows[3] = self._theta_look_base[index] - yaw
+        rows[1:4] = _wrap_difference(rows[1:4])
+        rows[4] = np.hypot(bx - rx, by - ry)
+        inputs: FloatArray = rows.T
+        return inputs
 
 
 def _closest_on_segments(  # noqa: PLR0917 - the arithmetic of pure_pursuit._closest_point_on_segment
@@ -204,22 +225,44 @@ def _closest_on_segments(  # noqa: PLR0917 - the arithmetic of pure_pursuit._clo
     by: FloatArray,
     px: FloatArray,
     py: FloatArray,
+    *,
+    v12x: FloatArray | None = None,
+    v12y: FloatArray | None = None,
+    den: FloatArray | None = None,
+    degenerate: BoolArray | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Array form of MATLAB's ``closestPointOnLine`` (``_closest_point_on_segment``)."""
-    v12x = bx - ax
-    v12y = by - ay
-    length_sq = v12x * v12x + v12y * v12y
-    degenerate = length_sq == 0.0
-    with np.errstate(divide='ignore', invalid='ignore'):
-        t = (v12x * (bx - px) + v12y * (by - py)) / np.where(degenerate, 1.0, length_sq)
-    t = np.where(degenerate, 2.0, t)
-    cx = np.where(t > 1.0, ax, np.where(t < 0.0, bx, t * ax + (1.0 - t) * bx))
-    cy = np.where(t > 1.0, ay, np.where(t < 0.0, by, t * ay + (1.0 - t) * by))
+    """Array form of MATLAB's ``closestPointOnLine`` (``_closest_point_on_segment``).
+
+    ``v12x``, ``v12y`` (b − a), ``den`` (|b − a|², 1 where it is 0) and ``degenerate`` (|b − a|²
+    = 0) may be given precomputed, for segments of the waypoint list.
+    """
+    if v12x is None or v12y is None or den is None or degenerate is None:
+        v12x = bx - ax
+        v12y = by - ay
+        length_sq = v12x * v12x + v12y * v12y
+        degenerate = length_sq == 0.0
+        den = np.where(degenerate, 1.0, length_sq)
+    t = np.where(degenerate, 2.0, (v12x * (bx - px) + v12y * (by - py)) / den)
+    beyond_a = t > 1.0
+    beyond_b = t < 0.0
+    rest = 1.0 - t
+    cx = np.where(beyond_a, ax, np.where(beyond_b, bx, t * ax + rest * bx))
+    cy = np.where(beyond_a, ay, np.where(beyond_b, by, t * ay + rest * by))
     return cx, cy, np.hypot(px - cx, py - cy)
+
+
+def _reach_widths(cum: FloatArray, start: npt.NDArray[np.intp], distance: FloatArray) -> IntArray:
+    """Segments from each start (index into ``cum``) to cover each distance, plus 2: (N, S)."""
+    reach = np.searchsorted(cum, cum[start][None, :] + distance[:, None])
+    widths: IntArray = reach - np.arange(start.size)[None, :] + 2
+    return widths
 
 
 class BatchPurePursuit:
     """N MATLAB pure pursuit controllers on the same waypoints (PAPER.md §4; ``PurePursuit``).
+
+    The windows of the search and of the walk are as wide as the candidate that needs the most
+    segments to cover its L_d from where it is (a table per candidate and segment, built once).
 
     Args:
         waypoints: shape (M, 2), M ≥ 2, finite [m] (NaN rows are not supported here).
@@ -250,6 +293,7 @@ class BatchPurePursuit:
             msg = f'lookahead_distance must be > 0, got {lookahead.tolist()!r}'
             raise ParamError(msg)
         self.lookahead = lookahead
+        self._lookahead_col = lookahead[:, None]
         self.size = lookahead.size
         self.linear_vel = float(desired_linear_velocity)
         self.max_angular_velocity = float(max_angular_velocity)
@@ -267,7 +311,22 @@ class BatchPurePursuit:
             ]
         )
         self._cum = np.concatenate([[0.0], np.cumsum(self._seg_len)])
+        # Segment j = [w_j, w_{j+1}]: its end, b − a and |b − a|² (the windowed search).
+        self._end_x = self._xs[1:].copy()
+        self._end_y = self._ys[1:].copy()
+        self._v12x = self._end_x - self._xs[:-1]
+        self._v12y = self._end_y - self._ys[:-1]
+        length_sq = self._v12x * self._v12x + self._v12y * self._v12y
+        self._degenerate = length_sq == 0.0
+        self._den = np.where(self._degenerate, 1.0, length_sq)
         self._rows = np.arange(self.size)
+        self._offsets = np.arange(n + 1)
+        # Window widths per candidate: the search from segment `first` (0 … n − 1) covers L_d
+        # (``_project``); the walk from segment k0 (0 … n − 2) is capped at the last segment.
+        self._search_width = _reach_widths(self._cum, np.arange(n), lookahead)
+        last = self._n_seg - 1
+        walk = np.maximum(_reach_widths(self._cum, np.arange(1, n), lookahead), 1)
+        self._walk_width = np.minimum(walk, last - np.arange(n - 1)[None, :])
         self.reset()
 
     def reset(self) -> None:
@@ -277,85 +336,81 @@ class BatchPurePursuit:
         self.segment = np.zeros(self.size, dtype=np.int64)
         self._full_search = True
 
-    def _window(self, first: IntArray, distance: FloatArray) -> int:
-        """Width of a window of segments from ``first`` covering ``distance`` plus margin."""
-        if self._full_search:
-            return max(self._n_seg - int(np.min(first)), 1)
-        reach = np.searchsorted(self._cum, self._cum[np.minimum(first, self._n_seg)] + distance)
-        width = int(np.max(reach - first)) + 2
-        return max(width, 1)
-
     def _project(self, rx: FloatArray, ry: FloatArray) -> None:
         i = self.segment
-        end_x = self._xs[i + 1]
-        end_y = self._ys[i + 1]
+        first = i + 1
+        end_x = self._xs[first]
+        end_y = self._ys[first]
         px, py, min_dist = _closest_on_segments(self.proj_x, self.proj_y, end_x, end_y, rx, ry)
         dist0 = np.hypot(px - end_x, py - end_y)
-        first = i + 1
-        width = self._window(first, self.lookahead)
-        offsets = np.arange(width)[None, :]
-        j = first[:, None] + offsets
-        valid = j <= self._n_seg - 1
+        if self._full_search:
+            width = max(self._n_seg - int(first.min()), 1)
+        else:
+            width = max(int(self._search_width[self._rows, first].max()), 1)
+        j = first[:, None] + self._offsets[:width]
+        valid = j < self._n_seg
         jc = np.minimum(j, self._n_seg - 1)
-        running = np.cumsum(
-            np.concatenate([dist0[:, None], np.where(valid, self._seg_len[jc], 0.0)], axis=1),
-            axis=1,
-        )
-        before = running[:, :-1]
-        considered = valid if self._full_search else valid & (before <= self.lookahead[:, None])
+        # The running distance before segment j: dist0, then + |w_{j+1} − w_j| in order.
+        pieces = np.empty((self.size, width))
+        pieces[:, 0] = dist0
+        pieces[:, 1:] = np.where(valid[:, :-1], self._seg_len[jc[:, :-1]], 0.0)
+        before = np.cumsum(pieces, axis=1)
+        considered = valid if self._full_search else valid & (before <= self._lookahead_col)
         cx, cy, cdist = _closest_on_segments(
             self._xs[jc],
             self._ys[jc],
-            self._xs[jc + 1],
-            self._ys[jc + 1],
+            self._end_x[jc],
+            self._end_y[jc],
             rx[:, None],
             ry[:, None],
+            v12x=self._v12x[jc],
+            v12y=self._v12y[jc],
+            den=self._den[jc],
+            degenerate=self._degenerate[jc],
         )
         cdist = np.where(considered, cdist, np.inf)
         # MATLAB keeps the first strictly closer one: the first minimum, the partial segment first.
-        all_dist = np.concatenate([min_dist[:, None], cdist], axis=1)
-        best = np.argmin(all_dist, axis=1)
-        take = best > 0
-        pick = np.maximum(best - 1, 0)[:, None]
-        self.proj_x = np.where(take, np.take_along_axis(cx, pick, axis=1)[:, 0], px)
-        self.proj_y = np.where(take, np.take_along_axis(cy, pick, axis=1)[:, 0], py)
-        self.segment = np.where(take, np.take_along_axis(jc, pick, axis=1)[:, 0], i)
+        pick = np.argmin(cdist, axis=1)
+        rows = self._rows
+        take = cdist[rows, pick] < min_dist
+        self.proj_x = np.where(take, cx[rows, pick], px)
+        self.proj_y = np.where(take, cy[rows, pick], py)
+        self.segment = np.where(take, jc[rows, pick], i)
         self._full_search = False
 
     def _lookahead_point(self) -> tuple[FloatArray, FloatArray]:
         k0 = self.segment
-        end_x = self._xs[k0 + 1]
-        end_y = self._ys[k0 + 1]
-        length0 = np.hypot(self.proj_x - end_x, self.proj_y - end_y)
+        rows = self._rows
+        first = k0 + 1
+        end_x = self._xs[first]
+        end_y = self._ys[first]
+        width = int(self._walk_width[rows, k0].max())
         last = self._n_seg - 1
-        width = max(int(np.max(last - k0)), 0)
-        if width:
-            reach = np.searchsorted(self._cum, self._cum[k0 + 1] + self.lookahead)
-            width = min(width, max(int(np.max(reach - k0)) + 2, 1))
-        offsets = np.arange(width + 1)[None, :]
-        k = np.minimum(k0[:, None] + offsets, last)
-        valid = (k0[:, None] + offsets) <= last
-        lengths = np.where(offsets == 0, length0[:, None], np.where(valid, self._seg_len[k], 0.0))
-        dist = np.cumsum(lengths, axis=1)
-        overshoot = dist - self.lookahead[:, None]
-        # The walk stops at the first piece with overshoot >= 0, or at the last segment.
-        stop = (overshoot >= 0.0) | ~valid | (offsets == width)
-        stop_at_last = np.concatenate([stop[:, :-1], np.ones((self.size, 1), bool)], axis=1)
-        reached = (k0[:, None] + offsets) >= last
-        t = np.argmax(stop_at_last | reached, axis=1)
-        t_col = t[:, None]
-        k_end = np.take_along_axis(k, t_col, axis=1)[:, 0]
-        over = np.take_along_axis(overshoot, t_col, axis=1)[:, 0]
-        length = np.take_along_axis(lengths, t_col, axis=1)[:, 0]
-        start_x = np.where(t == 0, self.proj_x, self._xs[k_end])
-        start_y = np.where(t == 0, self.proj_y, self._ys[k_end])
-        stop_x = self._xs[k_end + 1]
-        stop_y = self._ys[k_end + 1]
-        inside = (over > 0.0) & (length > 0.0)
-        with np.errstate(divide='ignore', invalid='ignore'):
-            a = np.where(inside, over / np.where(length > 0.0, length, 1.0), 0.0)
-        look_x = np.where(inside, a * start_x + (1.0 - a) * stop_x, stop_x)
-        look_y = np.where(inside, a * start_y + (1.0 - a) * stop_y, stop_y)
+        kk = k0[:, None] + self._offsets[: width + 1]
+        k = np.minimum(kk, last)
+        lengths = np.empty((self.size, width + 1))
+        lengths[:, 0] = np.hypot(self.proj_x - end_x, self.proj_y - end_y)
+        lengths[:, 1:] = np.where(kk[:, 1:] <= last, self._seg_len[k[:, 1:]], 0.0)
+        overshoot = np.cumsum(lengths, axis=1) - self._lookahead_col
+        # The walk stops at the first piece with overshoot >= 0, or at the last segment (or at
+        # the window's end, which covers L_d).
+        stop = (overshoot >= 0.0) | (kk >= last)
+        stop[:, -1] = True
+        t = np.argmax(stop, axis=1)
+        k_end = k[rows, t]
+        over = overshoot[rows, t]
+        length = lengths[rows, t]
+        at_p = t == 0
+        start_x = np.where(at_p, self.proj_x, self._xs[k_end])
+        start_y = np.where(at_p, self.proj_y, self._ys[k_end])
+        stop_x = self._end_x[k_end]
+        stop_y = self._end_y[k_end]
+        positive = length > 0.0
+        inside = (over > 0.0) & positive
+        a = np.where(inside, over / np.where(positive, length, 1.0), 0.0)
+        rest = 1.0 - a
+        look_x = np.where(inside, a * start_x + rest * stop_x, stop_x)
+        look_y = np.where(inside, a * start_y + rest * stop_y, stop_y)
         return look_x, look_y
 
     def compute(self, rx: FloatArray, ry: FloatArray, yaw: FloatArray) -> FloatArray:
@@ -365,9 +420,10 @@ class BatchPurePursuit:
         alpha = wrap_to_pi(np.arctan2(look_y - ry, look_x - rx) - yaw)
         curvature = 2.0 * np.sin(alpha) / self.lookahead
         near_pi = np.abs(np.abs(alpha) - math.pi) < _SQRT_EPS
-        curvature = np.where(
-            near_pi, np.where(curvature != 0.0, np.copysign(1.0, curvature), 0.0), curvature
-        )
+        if near_pi.any():
+            curvature = np.where(
+                near_pi, np.where(curvature != 0.0, np.copysign(1.0, curvature), 0.0), curvature
+            )
         raw = self.linear_vel * curvature if self.use_textbook else curvature
         limit = self.max_angular_velocity
         return np.where(np.abs(raw) > limit, np.copysign(limit, raw), raw)
