@@ -63,24 +63,27 @@ class BatchState:
 
 @dataclass(frozen=True)
 class _LagLayout:
-    """Decay products of one lag over a piece layout (shapes (N, P) unless noted)."""
+    """Decay products of the two lags over a piece layout (shapes (2N, P) unless noted).
+
+    Stacked: the speed lag's N rows, then the turn lag's N rows.
+    """
 
     new: FloatArray  # 1.0 on the pieces under the new target
-    at_switch: FloatArray  # (N,): Π of the decay factors before the switch piece
+    at_switch: FloatArray  # (2N,): Π of the decay factors before the switch piece
     before: FloatArray  # Π of the factors before each piece (old target; 0 after the switch)
     after: FloatArray  # Π of the factors since the switch (new target; 0 before it)
     tau_decay: FloatArray
-    last_factor: FloatArray  # (N,)
+    last_factor: FloatArray  # (2N,)
 
 
 @dataclass(frozen=True)
 class _PieceLayout:
     """The pieces of one control period per candidate, and both lags' decay products."""
 
-    h: FloatArray
-    inside: npt.NDArray[np.bool_]
-    speed: _LagLayout
-    turn: _LagLayout
+    h: FloatArray  # (2N, P): the piece lengths, twice (speed rows, turn rows)
+    inside: npt.NDArray[np.bool_]  # (N,): the released command acts in this period
+    inside_twice: npt.NDArray[np.bool_]  # (2N,)
+    lags: _LagLayout
 
 
 def period_boundaries(t_start: float, duration_s: float, dt_s: float) -> list[float]:
@@ -103,6 +106,9 @@ def _column(params: Sequence[KinematicParams], name: str) -> FloatArray:
 class BatchKinematic:
     """N kinematic Jackals stepped together (module doc).
 
+    The speed and the yaw rate are integrated as one stacked array of 2N rows (the speed lags,
+    then the turn lags): the same element-wise arithmetic in half the array operations.
+
     Args:
         params: one parameter set per candidate, all with the same ``dt_s`` (the
             ``use_wheel_saturation`` mode may differ).
@@ -122,32 +128,36 @@ class BatchKinematic:
             raise ParamError(msg)
         self.size = len(params)
         self.use_wheel_saturation = np.array([p.use_wheel_saturation for p in params])
+        self._wheel_twice = np.concatenate([self.use_wheel_saturation] * 2)
+        self._any_wheel = bool(self.use_wheel_saturation.any())
         self.dt_s = params[0].dt_s
         self.delay_s = _column(params, 'delay_s')
-        self.tau_v = _column(params, 'speed_time_constant_s')[:, None]
-        self.tau_w = _column(params, 'turn_time_constant_s')[:, None]
         self.speed_gain = _column(params, 'speed_gain')
         self.turn_gain = _column(params, 'turn_gain')
         self.half_track_m = _column(params, 'effective_half_track_m')
         self.v_max = _column(params, 'max_linear_vel_mps')
         self.w_max = _column(params, 'max_angular_vel_radps')
+        self._tau = np.concatenate(
+            [_column(params, 'speed_time_constant_s'), _column(params, 'turn_time_constant_s')]
+        )[:, None]
+        self._gain = np.concatenate([self.speed_gain, self.turn_gain])
+        self._limit = np.concatenate([self.v_max, self.w_max])
+        self._neg_limit = -self._limit
         self._rows = np.arange(self.size)
         self._t_s = 0.0
         self._x = np.zeros(self.size)
         self._y = np.zeros(self.size)
         self._yaw = np.zeros(self.size)
-        self._v = np.zeros(self.size)
-        self._w = np.zeros(self.size)
+        self._vw = np.zeros(2 * self.size)  # speed and yaw rate, stacked
         self._queue_len = 1
-        self._ring_r = np.zeros((self.size, 1))
-        self._ring_v = np.zeros((self.size, 1))
-        self._ring_w = np.zeros((self.size, 1))
+        self._ring_r = np.zeros((1, self.size))  # release times, one row per slot
+        self._ring_cmd = np.zeros((2, 1, self.size))  # commanded (v, ω) per slot
         self._pushed = 0
         self._head = np.zeros(self.size, dtype=np.int64)
-        self._active_v = np.zeros(self.size)
-        self._active_w = np.zeros(self.size)
-        self._active_tv, self._active_tw = self._targets(self._active_v, self._active_w)
+        self._active_cmd = np.zeros(2 * self.size)
+        self._active_t = self._targets(self._active_cmd)
         self._last_period = -1.0
+        self._period_pieces: tuple[int, float] = (0, 0.0)
         self._layouts: dict[tuple[int, bytes], _PieceLayout] = {}
 
     def reset(self, *, x_m: float, y_m: float, yaw_rad: float) -> BatchState:
@@ -156,13 +166,11 @@ class BatchKinematic:
         self._x = np.full(self.size, float(x_m))
         self._y = np.full(self.size, float(y_m))
         self._yaw = np.full(self.size, float(yaw_rad))
-        self._v = np.zeros(self.size)
-        self._w = np.zeros(self.size)
+        self._vw = np.zeros(2 * self.size)
         self._pushed = 0
         self._head = np.zeros(self.size, dtype=np.int64)
-        self._active_v = np.zeros(self.size)
-        self._active_w = np.zeros(self.size)
-        self._active_tv, self._active_tw = self._targets(self._active_v, self._active_w)
+        self._active_cmd = np.zeros(2 * self.size)
+        self._active_t = self._targets(self._active_cmd)
         return self.state
 
     @property
@@ -183,18 +191,27 @@ class BatchKinematic:
         needed = math.ceil(float(np.max(self.delay_s)) / period_s) + 3
         if needed > self._queue_len:
             self._queue_len = needed
-            self._ring_r = np.zeros((self.size, needed))
-            self._ring_v = np.zeros((self.size, needed))
-            self._ring_w = np.zeros((self.size, needed))
+            self._ring_r = np.zeros((needed, self.size))
+            self._ring_cmd = np.zeros((2, needed, self.size))
             if self._pushed:
                 msg = 'BatchKinematic: the control period changed during a run'
                 raise ParamError(msg)
+        # The internal steps of a period (period_boundaries): `whole` steps of dt_s, the last
+        # one ending at the period's end, plus one if a remainder is left.
+        ratio = period_s / self.dt_s
+        whole = round(ratio) if abs(ratio - round(ratio)) < 1e-9 else math.floor(ratio)
+        self._period_pieces = (whole, whole * self.dt_s)
         self._last_period = period_s
 
     def _head_release(self) -> FloatArray:
         slot = self._head % self._queue_len
-        release = self._ring_r[self._rows, slot]
+        release = self._ring_r[slot, self._rows]
         return np.where(self._head < self._pushed, release, np.inf)
+
+    def _head_command(self, slot: IntArray) -> FloatArray:
+        """The commands (v, ω) at each candidate's ``slot``, stacked (2N,)."""
+        command: FloatArray = self._ring_cmd[:, slot, self._rows].reshape(-1)
+        return command
 
     def _pop_until(self, t_s: float) -> None:
         """Make the newest command released by ``t_s`` active (``CommandDelay.active``)."""
@@ -203,19 +220,24 @@ class BatchKinematic:
             if not due.any():
                 return
             slot = self._head % self._queue_len
-            self._active_v = np.where(due, self._ring_v[self._rows, slot], self._active_v)
-            self._active_w = np.where(due, self._ring_w[self._rows, slot], self._active_w)
+            self._active_cmd = np.where(
+                np.concatenate([due, due]), self._head_command(slot), self._active_cmd
+            )
             self._head = self._head + due
-            self._active_tv, self._active_tw = self._targets(self._active_v, self._active_w)
+            self._active_t = self._targets(self._active_cmd)
 
     # ------------------------------------------------------------------ targets and lags
 
-    def _targets(self, linear: FloatArray, angular: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Lag targets (v*, ω*) of delayed commands (``KinematicJackal._integrate``)."""
-        v_t = np.minimum(self.v_max, np.maximum(-self.v_max, self.speed_gain * linear))
-        w_t = np.minimum(self.w_max, np.maximum(-self.w_max, self.turn_gain * angular))
-        if not self.use_wheel_saturation.any():
-            return v_t, w_t
+    def _targets(self, command: FloatArray) -> FloatArray:
+        """Lag targets (v*, ω*), stacked, of delayed commands (``KinematicJackal._integrate``)."""
+        target: FloatArray = np.minimum(
+            self._limit, np.maximum(self._neg_limit, self._gain * command)
+        )
+        if not self._any_wheel:
+            return target
+        size = self.size
+        linear = command[:size]
+        angular = command[size:]
         v_c = np.minimum(self.v_max, np.maximum(-self.v_max, linear))
         w_c = np.minimum(self.w_max, np.maximum(-self.w_max, angular))
         g = _DRIVE.cmd_linear_gain
@@ -223,11 +245,11 @@ class BatchKinematic:
         limit = _DRIVE.wheel_speed_limit_mps
         left = np.minimum(limit, np.maximum(-limit, g * v_c - c * w_c))
         right = np.minimum(limit, np.maximum(-limit, g * v_c + c * w_c))
-        wheel = self.use_wheel_saturation
-        return (
-            np.where(wheel, self.speed_gain * 0.5 * (left + right), v_t),
-            np.where(wheel, (right - left) / (2.0 * self.half_track_m), w_t),
+        wheel = np.concatenate(
+            [self.speed_gain * 0.5 * (left + right), (right - left) / (2.0 * self.half_track_m)]
         )
+        mixed: FloatArray = np.where(self._wheel_twice, wheel, target)
+        return mixed
 
     @staticmethod
     def _lag_layout(h: FloatArray, switch: IntArray, tau: FloatArray) -> _LagLayout:
@@ -261,17 +283,17 @@ class BatchKinematic:
         h: FloatArray,
         layout: _LagLayout,
     ) -> tuple[FloatArray, FloatArray]:
-        """Advance a first-order lag over the pieces; return (end value, per-piece integrals).
+        """Advance first-order lags over the pieces; return (end values, per-piece integrals).
 
         Args:
-            value: start value, shape (N,).
-            target_old: target before the switch, shape (N,).
-            target_new: target from the switch piece on, shape (N,).
-            h: piece lengths, shape (N, P) (0 for a spare piece).
+            value: start values, shape (R,) (R = 2N: the speeds, then the yaw rates).
+            target_old: targets before the switch, shape (R,).
+            target_new: targets from the switch piece on, shape (R,).
+            h: piece lengths, shape (R, P) (0 for a spare piece).
             layout: the layout's precomputed decay products.
 
         Returns:
-            The value after the last piece, shape (N,), and ∫ value dt per piece, (N, P)
+            The values after the last piece, shape (R,), and ∫ value dt per piece, (R, P)
             (0 for an empty piece: h and expm1(0) are 0 there).
         """
         target = target_old[:, None] + (target_new - target_old)[:, None] * layout.new
@@ -282,21 +304,24 @@ class BatchKinematic:
         end_value = target[:, -1] + gap[:, -1] * layout.last_factor
         return end_value, integral
 
-    def _layout(self, bounds: FloatArray, release: FloatArray) -> _PieceLayout:
+    def _layout(self, t_start: float, duration_s: float, release: FloatArray) -> _PieceLayout:
         """Cut the period into pieces for every candidate (module doc), cached by release phase.
 
         The release of each candidate falls at the same offset into every period (its delay
         modulo the period), so after the first periods the layout comes from the cache; the
-        offsets are compared to 1e-10 s.
+        offsets are compared to 1e-10 s. The boundaries of the period (``period_boundaries``)
+        are built only when the layout is not in the cache.
         """
-        t_start = float(bounds[0])
-        t_end = float(bounds[-1])
+        t_end = t_start + duration_s
+        whole, whole_s = self._period_pieces
+        size = whole + 2 if whole == 0 or t_end - (t_start + whole_s) > _TIME_TOL_S else whole + 1
         inside = release < t_end - _TIME_TOL_S
         offset = np.where(inside, release - t_start, -1.0)
-        key = (bounds.size, np.round(offset * 1e10).astype(np.int64).tobytes())
+        key = (size, (offset * 1e10).round().astype(np.int64).tobytes())
         cached = self._layouts.get(key)
         if cached is not None:
             return cached
+        bounds = np.array([t_start, *period_boundaries(t_start, duration_s, self.dt_s)])
         pieces = bounds.size  # K sub-intervals + 1 spare piece
         k_steps = pieces - 1
         index = np.searchsorted(bounds, np.where(inside, release, t_end))
@@ -318,12 +343,13 @@ class BatchKinematic:
         start = np.where(j <= s_col, padded[j], np.where(j == s_col + 1, r_col, padded[j - 1]))
         end = np.where(j < s_col, padded[j + 1], np.where(j == s_col, r_col, padded[j]))
         h = np.where(split[:, None] | (j < k_steps), end - start, 0.0)
-        switch_col = switch[:, None]
+        h_twice = np.concatenate([h, h])
+        switch_twice = np.concatenate([switch, switch])[:, None]
         layout = _PieceLayout(
-            h=h,
+            h=h_twice,
             inside=inside,
-            speed=self._lag_layout(h, switch_col, self.tau_v),
-            turn=self._lag_layout(h, switch_col, self.tau_w),
+            inside_twice=np.concatenate([inside, inside]),
+            lags=self._lag_layout(h_twice, switch_twice, self._tau),
         )
         if len(self._layouts) > 64:
             self._layouts.clear()
@@ -348,21 +374,25 @@ class BatchKinematic:
         self._ensure_ring(duration_s)
         t_start = self._t_s
         slot = self._pushed % self._queue_len
-        self._ring_r[:, slot] = t_start + self.delay_s
-        self._ring_v[:, slot] = linear_vel_cmd
-        self._ring_w[:, slot] = angular_vel_cmd
+        self._ring_r[slot] = t_start + self.delay_s
+        self._ring_cmd[0, slot] = linear_vel_cmd
+        self._ring_cmd[1, slot] = angular_vel_cmd
         self._pushed += 1
-        self._pop_until(t_start)
-        bounds = np.array([t_start, *period_boundaries(t_start, duration_s, self.dt_s)])
-        release = self._head_release()
+        # Every queue holds at least the command just pushed: the head's release is finite.
         head_slot = self._head % self._queue_len
-        new_v = self._ring_v[self._rows, head_slot]
-        new_w = self._ring_w[self._rows, head_slot]
-        layout = self._layout(bounds, release)
-        old_tv, old_tw = self._active_tv, self._active_tw
-        new_tv, new_tw = self._targets(new_v, new_w)
-        v_end, distance = self._lag(self._v, old_tv, new_tv, layout.h, layout.speed)
-        w_end, dyaw = self._lag(self._w, old_tw, new_tw, layout.h, layout.turn)
+        release = self._ring_r[head_slot, self._rows]
+        if (release <= t_start + 1e-12).any():
+            self._pop_until(t_start)
+            head_slot = self._head % self._queue_len
+            release = self._head_release()
+        new_cmd = self._head_command(head_slot)
+        layout = self._layout(t_start, duration_s, release)
+        old_t = self._active_t
+        new_t = self._targets(new_cmd)
+        vw_end, integral = self._lag(self._vw, old_t, new_t, layout.h, layout.lags)
+        size = self.size
+        distance = integral[:size]
+        dyaw = integral[size:]
         half = 0.5 * dyaw
         # sinc(Δθ/2): the series 1 − h²/6 + h⁴/120 is exact to rounding for |h| < 0.01 (the
         # next term is below 2e-16 relative), i.e. |ω| < 20 rad/s over 1 ms; sin(h)/h beyond.
@@ -375,17 +405,14 @@ class BatchKinematic:
         chord = distance * sinc
         turned = np.cumsum(dyaw, axis=1)  # heading change at each piece's end
         heading = self._yaw[:, None] + (turned - half)  # the heading at each piece's middle
-        self._x = self._x + np.sum(chord * np.cos(heading), axis=1)
-        self._y = self._y + np.sum(chord * np.sin(heading), axis=1)
+        self._x = self._x + (chord * np.cos(heading)).sum(axis=1)
+        self._y = self._y + (chord * np.sin(heading)).sum(axis=1)
         self._yaw = self._yaw + turned[:, -1]
-        self._v = v_end
-        self._w = w_end
+        self._vw = vw_end
         # The released command is active after this period if it acted inside it.
-        acted = layout.inside
-        self._active_v = np.where(acted, new_v, self._active_v)
-        self._active_w = np.where(acted, new_w, self._active_w)
-        self._active_tv = np.where(acted, new_tv, old_tv)
-        self._active_tw = np.where(acted, new_tw, old_tw)
-        self._head = self._head + acted
-        self._t_s = float(bounds[-1])
+        acted = layout.inside_twice
+        self._active_cmd = np.where(acted, new_cmd, self._active_cmd)
+        self._active_t = np.where(acted, new_t, old_t)
+        self._head = self._head + layout.inside
+        self._t_s = t_start + duration_s
         return self.state
