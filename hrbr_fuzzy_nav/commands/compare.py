@@ -84,6 +84,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='run on the Dask scheduler at ADDRESS (needs the "cluster" extra)',
     )
     parser.add_argument(
+        '--fis',
+        type=Path,
+        default=None,
+        help='.fis for the hrbr_fuzzy runs, e.g. config/fuzzy/hrbr_tuned.fis (default: the '
+        'shipped controller); the tables and the report name it',
+    )
+    parser.add_argument(
         '--quick', action='store_true', help='kinematic model and two points per sweep (tests)'
     )
     parser.add_argument('--no-sweeps', action='store_true', help='skip the Fig. 4/6/7 sweeps')
@@ -121,6 +128,8 @@ def compare_command(args: argparse.Namespace) -> int:
     if args.delay is not None and not (math.isfinite(args.delay) and args.delay >= 0.0):
         msg = f'--delay: must be a finite number >= 0, got {args.delay}'
         raise InputError(msg)
+    if args.fis is not None:
+        _check_fis(args.fis)
     check_output_dir(args.out, '--out')
     if args.docs is not None:
         check_output_file(args.docs, '--docs', make_parents=True)
@@ -134,6 +143,7 @@ def compare_command(args: argparse.Namespace) -> int:
         quick=args.quick,
         sweeps=not args.no_sweeps,
         variants=args.variants or args.docs is not None,
+        fis_path=None if args.fis is None else str(args.fis),
     )
     executor_name = (
         f'dask {args.dask}' if args.dask else f'local processes ({args.jobs or os.cpu_count()})'
@@ -151,12 +161,32 @@ def compare_command(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_fis(path: Path) -> None:
+    """Refuse, before any run, a ``--fis`` the HRBR law cannot use (exit 2).
+
+    Raises:
+        FisError: the file cannot be read or parsed (its own message names it and the line).
+        InputError: it is not a 5-input, 1-output system (the law's five error signals).
+    """
+    from hrbr_fuzzy_nav.control.fuzzy import read_fis  # noqa: PLC0415
+
+    system = read_fis(path)
+    if len(system.inputs) != 5 or len(system.outputs) != 1:  # the five signals, PAPER.md §3
+        msg = (
+            f'{path}: NumInputs/NumOutputs: the HRBR law needs 5 inputs and 1 output, got '
+            f'{len(system.inputs)} and {len(system.outputs)}'
+        )
+        raise InputError(msg)
+
+
 def _command_line(args: argparse.Namespace, model: str) -> str:
     """Return the ``hrbr-nav compare`` command that reproduces this run (for the report)."""
     parts = ['hrbr-nav', 'compare', '--courses', *args.courses, '--laws', *args.laws]
     parts += ['--model', model, '--rate', f'{args.rate:g}']
     if args.delay is not None:
         parts += ['--delay', f'{args.delay:g}']
+    if args.fis is not None:
+        parts += ['--fis', str(args.fis)]
     if args.quick:
         parts.append('--quick')
     if args.no_sweeps:

@@ -15,6 +15,7 @@ from hrbr_fuzzy_nav.comparison.plan import BASELINE_LAW, FUZZY_LAW
 from hrbr_fuzzy_nav.comparison.tables import (
     METRIC_LABELS,
     as_float,
+    fis_label,
     format_percent,
     format_table_md,
     format_value,
@@ -82,6 +83,7 @@ def format_results_doc(table: Mapping[str, object], *, command: str) -> str:
         ),
         f'- control (and odometry sampling) rate {settings["control_rate_hz"]:g} Hz',
         f'- command delay {settings["delay_effective_s"]:g} s',
+        f'- fuzzy system {fis_label(settings)}',
         '- speed 2.0 m/s, ω limit ±4 rad/s, pure pursuit lookahead 0.5 m, far-point k 0.95 '
         '(PAPER.md §1)',
         f'- {table["executor"]}; all runs took {as_float(table["wall_time_s"]):.0f} s wall time',

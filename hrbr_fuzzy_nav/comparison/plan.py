@@ -163,6 +163,8 @@ class CompareSettings:
         quick: fewer sweep points (tests).
         sweeps: run the Fig. 4/6/7 sweeps.
         variants: also run :data:`VARIANTS` on every course × law.
+        fis_path: a ``.fis`` for every ``hrbr_fuzzy`` run (table, k sweep, variants), as the
+            user named it; the shipped controller if None.
     """
 
     courses: tuple[str, ...] = DEFAULT_COURSES
@@ -173,16 +175,30 @@ class CompareSettings:
     quick: bool = False
     sweeps: bool = True
     variants: bool = False
+    fis_path: str | None = None
 
     def base_spec(self, course_name: str, law: str) -> RunSpec:
         """Return the spec of one course × law run with these settings."""
+        fis = (
+            str(Path(self.fis_path).resolve())
+            if self.fis_path is not None and law == FUZZY_LAW
+            else None
+        )
         return RunSpec(
             course_name=course_name,
             law=law,
             model=self.model,
             control_rate_hz=self.control_rate_hz,
             delay_s=self.delay_s,
+            fis_path=fis,
         )
+
+    @property
+    def fis_label(self) -> str:
+        """Which fuzzy system the ``hrbr_fuzzy`` runs use, for the tables and the report."""
+        if self.fis_path is None:
+            return 'the shipped controller (config/fuzzy/hrbr_fuzzy.fis)'
+        return f'`{self.fis_path}`'
 
     @property
     def k_values(self) -> tuple[float, ...]:

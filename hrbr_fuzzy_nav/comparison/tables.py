@@ -49,6 +49,7 @@ __all__ = [
     'TABLE_SCHEMA',
     'as_float',
     'build_table',
+    'fis_label',
     'format_percent',
     'format_table_md',
     'format_value',
@@ -242,6 +243,7 @@ def build_table(
             'courses': list(settings.courses),
             'laws': list(settings.laws),
             'delay_effective_s': effective_delay_s(settings),
+            'fis_label': settings.fis_label,
         },
         'executor': executor_name,
         'wall_time_s': wall_time_s,
@@ -252,6 +254,12 @@ def build_table(
         'step_runs': {'course': STEP_COURSE, 'runs': groups.get('step', [])},
         'variants': variants,
     }
+
+
+def fis_label(settings: Mapping[str, object]) -> str:
+    """Return which ``.fis`` the fuzzy runs used, from ``table.json``'s settings."""
+    label = settings.get('fis_label')
+    return label if isinstance(label, str) else 'the shipped controller'
 
 
 def as_float(value: object) -> float:
@@ -402,6 +410,7 @@ def format_table_md(table: Mapping[str, object]) -> str:
         '',
         f'Model `{settings["model"]}`, control rate {settings["control_rate_hz"]:g} Hz, '
         f'command delay {settings["delay_effective_s"]:g} s, package {table["package_version"]}.',
+        f'Fuzzy system: {fis_label(settings)}.',
         '',
         *_runs_table(runs),
         '',

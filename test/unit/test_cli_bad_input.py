@@ -39,6 +39,14 @@ HIERARCHY = str(config_dir() / 'fuzzy' / 'hrbr_hierarchy.yaml')
 SPEED = 'must be a speed in (0, 2] m/s'
 """How every speed out of range is refused (``--speed``, a course's ``speed``)."""
 OK_COURSE = 'name: ok\nspeed: 1.0\nwaypoints: [[0, 0], [2, 0]]\n'
+ONE_INPUT_FIS = (
+    "[System]\nName='one_input'\nType='mamdani'\nVersion=2.0\nNumInputs=1\nNumOutputs=1\n"
+    "NumRules=1\nAndMethod='prod'\nOrMethod='probor'\nImpMethod='prod'\nAggMethod='probor'\n"
+    "DefuzzMethod='centroid'\n\n[Input1]\nName='x'\nRange=[-1 1]\nNumMFs=1\n"
+    "MF1='any':'trimf',[-1 0 1]\n\n[Output1]\nName='y'\nRange=[-1 1]\nNumMFs=1\n"
+    "MF1='zero':'trimf',[-1 0 1]\n\n[Rules]\n1, 1 (1) : 1\n"
+)
+"""A valid .fis that the HRBR law cannot use (one input instead of five)."""
 
 FILES: dict[str, str | bytes] = {
     'empty.yaml': '',
@@ -47,6 +55,7 @@ FILES: dict[str, str | bytes] = {
     'empty.mcap': b'',
     **{f'random.{ext}': RANDOM_BYTES for ext in ('yaml', 'fis', 'csv', 'mcap', 'db3')},
     'text.fis': 'hello, I am not a fuzzy system\n',
+    'one_input.fis': ONE_INPUT_FIS,
     'list.yaml': '- 1\n- 2\n',
     'ok.yaml': OK_COURSE,
     'speed_text.yaml': 'name: x\nspeed: fast\nwaypoints: [[0, 0], [1, 0]]\n',
@@ -317,6 +326,14 @@ CASES: tuple[Case, ...] = (
     case('--rate NaN', 'compare --rate nan --out cmp --quick', '--rate'),
     case('--delay -1', 'compare --delay -1 --out cmp --quick', '--delay'),
     case('--delay NaN', 'compare --delay nan --out cmp --quick', '--delay'),
+    case('missing --fis', 'compare --fis missing.fis --out cmp --quick', 'missing.fis'),
+    case('random-bytes --fis', 'compare --fis random.fis --out cmp --quick', 'random.fis'),
+    case('--fis is a folder', 'compare --fis adir --out cmp --quick', 'adir'),
+    case(
+        '--fis with one input',
+        'compare --fis one_input.fis --out cmp --quick',
+        'one_input.fis: NumInputs',
+    ),
     case(
         '--out is a file',
         'compare --out existing.yaml --quick --no-sweeps --courses ok.yaml',

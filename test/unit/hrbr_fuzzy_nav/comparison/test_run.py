@@ -8,7 +8,10 @@ from pathlib import Path
 import pytest
 
 from hrbr_fuzzy_nav.cli import main
+from hrbr_fuzzy_nav.comparison import CompareSettings, format_results_doc
 from hrbr_fuzzy_nav.comparison.tables import TABLE_SCHEMA, percent_changes
+from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
+from hrbr_fuzzy_nav.resources import config_dir
 
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 
@@ -82,3 +85,36 @@ def test_compare_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture
     assert '--jobs' in capsys.readouterr().err
     assert main(['compare', '--courses', 'no_such_course', '--out', str(tmp_path)]) == 2
     assert 'no_such_course' in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_compare_fis_drives_the_fuzzy_runs_and_is_named(tmp_path: Path) -> None:
+    tuned = config_dir() / 'fuzzy' / 'hrbr_tuned.fis'
+    out = tmp_path / 'tuned'
+    argv = ['compare', '--courses', 'step_3m', '--quick', '--no-sweeps', '--jobs', '1']
+    assert main([*argv, '--fis', str(tuned), '--out', str(out)]) == 0
+    table = json.loads((out / 'table.json').read_text(encoding='utf-8'))
+    assert table['settings']['fis_path'] == str(tuned)
+    assert table['settings']['fis_label'] == f'`{tuned}`'
+    assert f'Fuzzy system: `{tuned}`.' in (out / 'table.md').read_text(encoding='utf-8')
+    assert f'- fuzzy system `{tuned}`' in format_results_doc(table, command='hrbr-nav compare')
+    rmse = {r['law']: r['metrics']['rmse_m'] for r in table['runs']}
+
+    def alone(law: str, fis: Path | None) -> float:
+        spec = RunSpec('step_3m', law, fis_path=None if fis is None else str(fis))
+        return execute_run(spec).score.rmse_m
+
+    # The fuzzy row is the tuned controller's run (which differs from the shipped one's);
+    # pure pursuit is unchanged.
+    assert rmse['hrbr_fuzzy'] == pytest.approx(alone('hrbr_fuzzy', tuned), rel=1e-12)
+    assert alone('hrbr_fuzzy', tuned) != pytest.approx(alone('hrbr_fuzzy', None), rel=1e-3)
+    assert rmse['pure_pursuit'] == pytest.approx(alone('pure_pursuit', None), rel=1e-12)
+
+
+def test_compare_without_fis_names_the_shipped_controller() -> None:
+    settings = CompareSettings(courses=('step_3m',))
+    assert settings.base_spec('step_3m', 'hrbr_fuzzy').fis_path is None
+    assert 'config/fuzzy/hrbr_fuzzy.fis' in settings.fis_label
+    with_fis = CompareSettings(courses=('step_3m',), fis_path='x.fis')
+    assert with_fis.base_spec('step_3m', 'pure_pursuit').fis_path is None
+    assert with_fis.base_spec('step_3m', 'hrbr_fuzzy').fis_path == str(Path('x.fis').resolve())
