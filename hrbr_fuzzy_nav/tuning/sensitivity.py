@@ -226,30 +226,54 @@ def write_sensitivity(result: SensitivityResult, directory: Path, *, command: st
     import matplotlib.pyplot as plt  # noqa: PLC0415
 
     directory.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, len(OUTPUTS), figsize=(11.0, 5.0))
+    fig, axes = plt.subplots(1, len(OUTPUTS), figsize=(11.0, 5.5))
+    sobol = result.method == 'sobol'
     for ax, output in zip(axes, OUTPUTS, strict=True):
         key, conf, order = _ranking(result, output)
         shown = order[:15][::-1]
         data = result.indices[output]
+        rows = np.arange(len(shown), dtype=np.float64)
+        # Side by side, each with its own 95 % CI: ST (or μ*) above, S1 below.
+        height = 0.38 if sobol else 0.7
         ax.barh(
-            [result.names[i] for i in shown],
+            rows + (height / 2 if sobol else 0.0),
             [data[key][i] for i in shown],
+            height=height,
             xerr=[data[conf][i] for i in shown],
             color='C0',
-            label=key,
+            ecolor='0.3',
+            capsize=2,
+            label='total ST' if sobol else 'μ*',
         )
-        if result.method == 'sobol':
+        if sobol:
             ax.barh(
-                [result.names[i] for i in shown],
+                rows - height / 2,
                 [data['S1'][i] for i in shown],
+                height=height,
+                xerr=[data['S1_conf'][i] for i in shown],
                 color='C1',
-                alpha=0.8,
-                label='S1',
+                ecolor='0.3',
+                capsize=2,
+                label='first-order S1',
             )
-        ax.set_title(f'{output}: top factors ({result.method})', fontsize=10)
+        ax.set_yticks(rows, [result.names[i] for i in shown])
+        ax.axvline(0.0, color='0.5', linewidth=0.8)
+        ax.set_xlabel('Sobol index, ± 95 % CI' if sobol else 'μ* (Morris), ± 95 % CI')
+        ax.set_title(f'{output}: the {len(shown)} most influential factors', fontsize=10)
         ax.tick_params(axis='y', labelsize=7)
-        ax.legend(fontsize=8)
-    fig.tight_layout()
+        ax.legend(fontsize=8, loc='lower right')
+    fig.text(
+        0.5,
+        0.01,
+        f'{result.runs} closed-loop runs, {result.samples} '
+        + ('base samples' if sobol else 'trajectories')
+        + '. <variable>.gapK: the '
+        'K-th gap between breakpoints of that variable (tuning/vector.py); plant.*: the plant.'
+        + (' S1 < 0 is sampling noise (within its CI).' if sobol else ''),
+        ha='center',
+        fontsize=7,
+    )
+    fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
     fig.savefig(directory / 'sensitivity.png', dpi=110)
     plt.close(fig)
     text = [
