@@ -447,8 +447,6 @@ class BatchFis:
             msg = 'BatchFis: needs at least one system'
             raise FisError(msg)
         self.size = len(systems)
-        self._ones = np.ones((self.size, 1))
-        self._zeros = np.zeros((self.size, 1))
         self._check_structure(systems)
         self._compile_inputs(systems)
         self._compile_output(systems)
@@ -524,6 +522,9 @@ class BatchFis:
             gather[r, : len(terms)] = terms
         self._gather = gather
         self._weights = np.array([r.weight for r in base.rules])
+        self._any_tri = bool(self._is_tri.any())
+        self._padded_mu = np.ones((self.size, len(column) + 1))
+        self._padded_strength = np.zeros((self.size, len(base.rules) + 1))
 
     def _compile_output(self, systems: Sequence[FuzzySystem]) -> None:  # noqa: PLR0915
         base = systems[0]
@@ -611,17 +612,21 @@ class BatchFis:
         # outside [a, d]; a degenerate side (a = b or c = d) is a step (its den is 1 here).
         rise = np.where(x >= b, 1.0, np.maximum((x - a) / self._rise_den, 0.0))
         fall = np.where(x <= c, 1.0, np.maximum((d - x) / self._fall_den, 0.0))
-        mu = np.minimum(rise, fall)
-        if self._is_tri.any():  # trimf: 0 at the feet, 1 only at the peak
+        # The memberships and the rule strengths go into buffers with a last column of ones
+        # (padding rules with fewer antecedents) and of zeros (padding the slots).
+        padded_mu = self._padded_mu
+        mu = padded_mu[:, :-1]
+        np.minimum(rise, fall, out=mu)
+        if self._any_tri:  # trimf: 0 at the feet, 1 only at the peak
             tri = np.where(x == b, 1.0, np.where((x > a) & (x < d), mu, 0.0))
-            mu = np.where(self._is_tri, tri, mu)
-        mu = np.concatenate([mu, self._ones], axis=1)
-        picked = mu[:, self._gather]  # (N, rules, width)
+            mu[...] = np.where(self._is_tri, tri, mu)
+        picked = padded_mu[:, self._gather]  # (N, rules, width)
         strength = picked[:, :, 0]
         for column in range(1, picked.shape[2]):
             strength = strength * picked[:, :, column]
-        strength = np.concatenate([strength * self._weights, self._zeros], axis=1)
-        slotted = strength[:, self._slots]  # (N, groups, degree), zero-padded
+        padded_strength = self._padded_strength
+        np.multiply(strength, self._weights, out=padded_strength[:, :-1])
+        slotted = padded_strength[:, self._slots]  # (N, groups, degree), zero-padded
         # P_k(t) = Π_{r→k} (1 − f_r t), built rule by rule in rule order (inference.py).
         poly = np.zeros((self._degree + 1, *slotted.shape[:2]))
         poly[0] = 1.0
