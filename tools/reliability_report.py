@@ -196,7 +196,7 @@ def _faults(rows: list[dict[str, object]]) -> list[str]:
 def _soak(row: dict[str, object]) -> list[str]:
     verdict = 'passed' if row.get('passed') else 'FAILED'
     lines = [
-        '### Soak: 1 kHz odometry into the controller',
+        f'### Soak: {_number(row.get("rate_hz"))} Hz odometry into the controller',
         '',
         f'`test/integration/test_soak.py`: {_number(row.get("duration_s"))} s of odometry at '
         f'{_number(row.get("rate_hz"))} Hz from the test process into one `hrbr_controller` in '
@@ -205,11 +205,13 @@ def _soak(row: dict[str, object]) -> list[str]:
         '| measure | observed | required |',
         '|---|---|---|',
         f'| odometry messages answered | {row.get("answered")} of {row.get("count")} | all |',
-        f'| p99 latency, first {_number(row.get("window_s"))} s | '
-        f'{_number(row.get("p99_first_ms"))} ms | |',
-        f'| p99 latency, last {_number(row.get("window_s"))} s | '
-        f'{_number(row.get("p99_last_ms"))} ms | ≤ {_number(row.get("max_p99_growth"))} x '
-        'the first |',
+        f'| median latency, first {_number(row.get("window_s"))} s | '
+        f'{_number(row.get("p50_first_ms"))} ms | |',
+        f'| median latency, last {_number(row.get("window_s"))} s | '
+        f'{_number(row.get("p50_last_ms"))} ms | ≤ {_number(row.get("max_p50_growth"))} x '
+        f'the first + {_number(row.get("p50_growth_slack_ms"))} ms |',
+        f'| p99 latency, first / last {_number(row.get("window_s"))} s | '
+        f'{_number(row.get("p99_first_ms"))} / {_number(row.get("p99_last_ms"))} ms | |',
         f'| controller VmRSS after 5 s → at the end | {_number(row.get("rss_after_5s_kib"))} → '
         f'{_number(row.get("rss_end_kib"))} KiB (growth {_number(row.get("rss_growth_kib"))} '
         f'KiB) | growth < {_number(row.get("max_rss_growth_kib"))} KiB |',
