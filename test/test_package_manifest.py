@@ -69,3 +69,59 @@ def test_launch_file_starts_the_installed_executables() -> None:
     executables = set(re.findall(r"executable='(\w+)'", text))
     assert executables == {'jackal_sim', 'hrbr_controller', 'hrbr_evaluator'}
     assert executables <= scripts
+
+
+def test_launch_file_arguments_are_declared_and_parameters_exist() -> None:
+    """Check the launch file's arguments and parameters against the nodes' schemas.
+
+    Every LaunchConfiguration it reads is declared, and every parameter it hands a node is one
+    that node declares (the launch file cannot run here: launch_ros is not installable).
+    """
+    import ast
+
+    from hrbr_fuzzy_nav.control.settings import CONTROLLER_SETTINGS_SCHEMA, FIELD_SETTINGS_SCHEMA
+    from hrbr_fuzzy_nav.ros.evaluator_node import EVALUATOR_SETTINGS_SCHEMA
+    from sim_jackal.ros.sim_node import SIM_SETTINGS_SCHEMA
+
+    text = (ROOT / 'launch' / 'sim_closed_loop.launch.py').read_text(encoding='utf-8')
+    tree = ast.parse(text)
+    calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call)]
+
+    def name_of(call: ast.Call) -> str:
+        func = call.func
+        return func.id if isinstance(func, ast.Name) else ''
+
+    declared = {
+        c.args[0].value
+        for c in calls
+        if name_of(c) == 'DeclareLaunchArgument' and isinstance(c.args[0], ast.Constant)
+    }
+    used = {
+        c.args[0].value
+        for c in calls
+        if name_of(c) == 'LaunchConfiguration' and isinstance(c.args[0], ast.Constant)
+    }
+    used |= {'initial_x', 'initial_y', 'initial_yaw'}  # read in a comprehension over names
+    assert used <= declared, used - declared
+    schemas = {
+        'hrbr_controller': {s.name for s in (*CONTROLLER_SETTINGS_SCHEMA, *FIELD_SETTINGS_SCHEMA)},
+        'hrbr_evaluator': {s.name for s in EVALUATOR_SETTINGS_SCHEMA},
+        'jackal_sim': {s.name for s in SIM_SETTINGS_SCHEMA},
+    }
+    for call in calls:
+        if name_of(call) != 'Node':
+            continue
+        keywords = {k.arg: k.value for k in call.keywords}
+        executable = keywords['executable']
+        assert isinstance(executable, ast.Constant)
+        assert isinstance(executable.value, str)
+        node_schema = schemas[executable.value]
+        names = {
+            key.value
+            for params in ast.walk(keywords['parameters'])
+            if isinstance(params, ast.Dict)
+            for key in params.keys
+            if isinstance(key, ast.Constant)
+        }
+        assert names, executable.value
+        assert names <= node_schema, (executable.value, names - node_schema)
