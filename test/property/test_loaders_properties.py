@@ -307,7 +307,15 @@ def test_score_of_finite_input_is_finite_and_consistent(
     else:
         assert math.isnan(result.completion_time_s)
         assert result.n_scored == result.n_samples
+    # The command metrics cover the commands of the scored window: up to the completing sample
+    # (the stops sent after completion are not part of the run), all of them otherwise.
     if commands is None or len(commands) == 0:
+        in_run = 0
+    elif result.completed:
+        in_run = int(np.sum(commands.t_s <= trajectory.t_s[result.n_scored - 1]))
+    else:
+        in_run = len(commands)
+    if in_run == 0:
         assert math.isnan(result.saturation_fraction)
     else:
         assert 0.0 <= result.saturation_fraction <= 1.0
