@@ -100,7 +100,10 @@ def _fitted_rows(label: str, record: dict[str, object]) -> list[str]:
 
 
 def _paper_rows(runs: tuple[RealRun, ...]) -> list[dict[str, float | str | bool]]:
+    from dataclasses import asdict  # noqa: PLC0415
+
     from hrbr_fuzzy_nav.paper import COURSE_NUMBERS, TABLE_10  # noqa: PLC0415
+    from sim_jackal.calibration.validate import prediction_row  # noqa: PLC0415
 
     rows: list[dict[str, float | str | bool]] = []
     for run in runs:
@@ -108,24 +111,14 @@ def _paper_rows(runs: tuple[RealRun, ...]) -> list[dict[str, float | str | bool]
         if number is None:
             continue
         paper = TABLE_10[number, 'sim'][run.law]
-        real = run.score
-        cct = paper.cct_s if paper.cct_s is not None else math.nan
         rows.append(
-            {
-                'model': "paper's simulation (Table 10)",
-                'run': run.name,
-                'law': run.law,
-                'rmse_real_m': real.rmse_m,
-                'rmse_sim_m': paper.rmse_m,
-                'rmse_ratio': paper.rmse_m / real.rmse_m,
-                'max_error_real_m': real.max_error_m,
-                'max_error_sim_m': paper.max_error_m,
-                'max_error_ratio': paper.max_error_m / real.max_error_m,
-                'cct_real_s': real.cct_s,
-                'cct_sim_s': cct,
-                'cct_ratio': cct / real.cct_s,
-                'path_rms_m': math.nan,
-            }
+            prediction_row(
+                "paper's simulation (Table 10)",
+                run.name,
+                run.law,
+                asdict(paper),
+                run.score.to_dict(),
+            )
         )
     return rows
 

@@ -19,7 +19,7 @@ from hrbr_fuzzy_nav.comparison.tables import (
     format_table_md,
     format_value,
 )
-from hrbr_fuzzy_nav.paper import METRIC_NAMES, paper_percent_change
+from hrbr_fuzzy_nav.paper import METRIC_NAMES, paper_percent_change, percent_change
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
@@ -281,6 +281,16 @@ def _findings(table: Mapping[str, object]) -> list[str]:
                 'the start from rest is where course 1 loses. Courses 2 and 3 hardly change. '
                 "Off in every other run here, so that the paper's setting stays the default."
             ),
+            'kinematic_real': (
+                'The kinematic preset calibrated to the two real course-2 runs '
+                '(config/kinematic_real.yaml, docs/sim_to_real.md) drives like the robot, '
+                "not like the authors' simulation: RMSE "
+                f'{law("kinematic_real", c2, "pp", "rmse_m", 4)} / '
+                f'{law("kinematic_real", c2, "fz", "rmse_m", 4)} m on course 2 and '
+                f'{law("kinematic_real", c3, "pp", "rmse_m", 4)} / '
+                f'{law("kinematic_real", c3, "fz", "rmse_m", 4)} m on course 3 (pure pursuit / '
+                'fuzzy); see "The robot" below.'
+            ),
         }
         for name, text in notes.items():
             if name in entries:
@@ -297,8 +307,60 @@ def _findings(table: Mapping[str, object]) -> list[str]:
             'default. No course, law or metric was changed to match.',
             '',
         ]
+    lines += _robot_findings(table)
     lines += _paper_consistency_notes()
     return lines
+
+
+def _robot_findings(table: Mapping[str, object]) -> list[str]:
+    """The predictions beside the robot (``table['robot']``) in words; empty without them."""
+    robot = table.get('robot', [])
+    assert isinstance(robot, list)  # noqa: S101
+    rows = {(str(r['source']), str(r['run']), str(r['law'])): r for r in robot}
+    c1, c2, c3 = 'course1_figure8', 'course2_c', 'course3_b'
+    pp, fz = BASELINE_LAW, FUZZY_LAW
+    paper, preset = 'paper', 'preset'
+    if not all(
+        (who, c, law) in rows for who in (paper, preset) for c in (c1, c2, c3) for law in (pp, fz)
+    ):
+        return []
+
+    def ratios(who: str, course: str) -> str:
+        cells = (as_float(rows[who, course, law]['rmse_ratio']) for law in (pp, fz))
+        return ' / '.join(f'×{format_value(cell, 2)}' for cell in cells)
+
+    def sim(course: str, law: str) -> float:
+        return as_float(rows[preset, course, law]['rmse_sim_m'])
+
+    def real(course: str, law: str) -> float:
+        return as_float(rows[paper, course, law]['rmse_real_m'])
+
+    def cct(course: str) -> str:
+        changes = (
+            100.0 * (as_float(rows[preset, course, law]['cct_ratio']) - 1.0) for law in (pp, fz)
+        )
+        return ' / '.join(f'{change:+.2f} %' for change in changes)
+
+    c1_fuzzy_ahead = sim(c1, fz) < sim(c1, pp)
+    return [
+        '**The robot.** Table 10 also has the real Jackal on every course (the table '
+        f'"Against the robot"). The paper\'s simulation is {ratios(paper, c2)} of the robot\'s '
+        f'RMSE on course 2 and {ratios(paper, c3)} on course 3 (pure pursuit / fuzzy). The '
+        f'kinematic preset, calibrated to the two course-2 runs, gives {ratios(preset, c2)} '
+        f'there and, on course 3, which it has never seen, {ratios(preset, c3)} (robot '
+        f'{format_value(real(c3, pp))} / {format_value(real(c3, fz))} m), CCT {cct(c3)}, with '
+        'and the fuzzy law ahead (RMSE change '
+        f'{format_percent(percent_change(sim(c3, pp), sim(c3, fz)))}, robot '
+        f'{format_percent(percent_change(real(c3, pp), real(c3, fz)))}). On course 1, the '
+        "figure eight at the robot's minimum turn radius, it is far off "
+        f'({ratios(preset, c1)}) and ranks the laws '
+        + ('as the simulations do, fuzzy ahead' if c1_fuzzy_ahead else 'pure pursuit ahead')
+        + f', while on the robot the fuzzy run ({format_value(real(c1, fz))} m) tracked worse '
+        f'than the pure pursuit one ({format_value(real(c1, pp))} m, stopped by hand). '
+        'Whatever the robot did on the tight circles is not in the course-2 runs the preset '
+        'was fitted to; a real run on course 1 would have to be added to the fit.',
+        '',
+    ]
 
 
 def _paper_consistency_notes() -> list[str]:

@@ -70,6 +70,9 @@ class Variant:
             (``config/jackal.yaml``); the variant is skipped on the kinematic model.
         speed_ramp_distance_m: ramp the speed from rest over this distance [m]
             (:class:`~hrbr_fuzzy_nav.control.ramp.SpeedRamp`, issue 12); 0 = off.
+        vehicle_preset: a shipped vehicle config in ``config/`` run as ``--vehicle-config``
+            (e.g. ``kinematic_real.yaml``, the preset calibrated to the real runs, issue 10);
+            empty = the model's default config.
     """
 
     name: str
@@ -81,6 +84,7 @@ class Variant:
     run_up_m: float = 0.0
     vehicle_overrides: tuple[tuple[str, float], ...] = ()
     speed_ramp_distance_m: float = 0.0
+    vehicle_preset: str = ''
 
     def apply(self, spec: RunSpec) -> RunSpec:
         """Return ``spec`` with this variant's changes."""
@@ -145,6 +149,14 @@ VARIANTS: tuple[Variant, ...] = (
         'v and ω ramped from rest over the first 0.5 m (the Jackal preset of issue 12) '
         'instead of the full speed from the first command',
         speed_ramp_distance_m=0.5,
+    ),
+    Variant(
+        'kinematic_real',
+        'kinematic model with the preset calibrated to the real course-2 runs '
+        '(config/kinematic_real.yaml, issue 10, docs/sim_to_real.md) instead of the '
+        "authors' simulation",
+        model='kinematic',
+        vehicle_preset='kinematic_real.yaml',
     ),
 )
 """The variants ``--variants`` (and ``--docs``) run on every course × law."""
@@ -310,6 +322,10 @@ def plan_jobs(settings: CompareSettings, *, work_dir: Path | None = None) -> lis
                 if settings.model != 'dynamic':
                     continue
                 vehicle_config = str(_vehicle_config_file(variant, work_dir / 'variants'))
+            elif variant.vehicle_preset:
+                from hrbr_fuzzy_nav.resources import config_dir  # noqa: PLC0415
+
+                vehicle_config = str(config_dir() / variant.vehicle_preset)
             for course in settings.courses:
                 course_file = (
                     str(_run_up_course_file(course, variant.run_up_m, work_dir / 'variants'))

@@ -46,6 +46,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     'METRIC_LABELS',
+    'ROBOT_PRESET_VARIANT',
     'TABLE_SCHEMA',
     'as_float',
     'build_table',
@@ -57,6 +58,9 @@ __all__ = [
 
 TABLE_SCHEMA = 'hrbr_fuzzy_nav.compare/1'
 """The ``schema`` value of ``table.json``; bumped when a key changes meaning."""
+
+ROBOT_PRESET_VARIANT = 'kinematic_real'
+"""The variant whose runs stand beside the robot in ``robot`` (the calibrated preset)."""
 
 
 def percent_changes(
@@ -180,6 +184,53 @@ def _comparison(
     return rows
 
 
+def _robot_rows(
+    settings: CompareSettings,
+    main: Sequence[Mapping[str, object]],
+    variant_records: Sequence[Mapping[str, object]],
+) -> list[dict[str, float | str | bool]]:
+    """The paper's simulation, this project's runs and the calibrated preset beside the robot.
+
+    One row per prediction of a paper course × law that the robot drove (Table 10's
+    experimental rows, PAPER.md §7), in the form of ``hrbr-nav sim validate``'s table
+    (:func:`sim_jackal.calibration.validate.prediction_row`): the paper's simulation, the
+    default model, and the :data:`ROBOT_PRESET_VARIANT` runs when the variants were run;
+    ``source`` says which (``paper``, ``default``, ``preset``) and ``run`` is the course.
+    """
+    from sim_jackal.calibration.validate import prediction_row  # noqa: PLC0415
+
+    preset = next(v for v in VARIANTS if v.name == ROBOT_PRESET_VARIANT)
+    sources = (
+        ('default', f'{settings.model}, default (this project)', main),
+        (
+            'preset',
+            f'kinematic preset (config/{preset.vehicle_preset})',
+            [r for r in variant_records if r['variant'] == preset.name],
+        ),
+    )
+    rows: list[dict[str, float | str | bool]] = []
+    for course in settings.courses:
+        number = COURSE_NUMBERS.get(Path(course).stem)
+        if number is None:
+            continue
+        for law in settings.laws:
+            robot = TABLE_10[number, 'exp'].get(law)
+            if robot is None:
+                continue
+            real = asdict(robot)
+            paper = asdict(TABLE_10[number, 'sim'][law])
+            label = "paper's simulation (Table 10)"
+            rows.append({**prediction_row(label, course, law, paper, real), 'source': 'paper'})
+            for source, label, records in sources:
+                for record in records:
+                    metrics = record['metrics']
+                    if record['course'] == course and record['law'] == law:
+                        assert isinstance(metrics, dict)  # noqa: S101 - built by _run_record
+                        row = prediction_row(label, course, law, metrics, real)
+                        rows.append({**row, 'source': source})
+    return rows
+
+
 def build_table(
     settings: CompareSettings,
     jobs: Sequence[Job],
@@ -200,7 +251,8 @@ def build_table(
     Returns:
         A JSON-ready mapping: ``schema``, ``package_version``, ``settings``, ``executor``,
         ``wall_time_s``, ``runs``, ``comparison``, ``k_sweep``, ``lookahead_sweep``,
-        ``step_runs``, ``variants`` (empty lists where not run).
+        ``step_runs``, ``variants`` (empty lists where not run), ``robot`` (the predictions
+        beside the robot's Table 10 numbers, :func:`_robot_rows`).
 
     Raises:
         InputError: ``jobs`` and ``results`` differ in length.
@@ -251,6 +303,7 @@ def build_table(
         'lookahead_sweep': {'course': LOOKAHEAD_SWEEP_COURSE, 'runs': lookahead},
         'step_runs': {'course': STEP_COURSE, 'runs': groups.get('step', [])},
         'variants': variants,
+        'robot': _robot_rows(settings, main, groups.get('variant', [])),
     }
 
 
@@ -420,7 +473,33 @@ def format_table_md(table: Mapping[str, object]) -> str:
         lines += ['## Variants (percent change fuzzy vs pure pursuit, and each law)', '']
         lines += _variants_table(table)
         lines.append('')
+    lines += _robot_section(table)
     return '\n'.join(lines)
+
+
+def _robot_section(table: Mapping[str, object]) -> list[str]:
+    """The ``robot`` rows as ``hrbr-nav sim validate``'s table (empty if there are none)."""
+    from sim_jackal.calibration.validate import comparison_table  # noqa: PLC0415
+
+    robot = table.get('robot', [])
+    assert isinstance(robot, list)  # noqa: S101
+    if not robot:
+        return []
+    return [
+        "## Against the robot (paper Table 10's experiments)",
+        '',
+        'Each simulation of a course × law beside the real Jackal on it (Table 10, '
+        'experimental rows, PAPER.md §7): sim / robot (ratio). The kinematic preset '
+        '(variant `kinematic_real`) was calibrated to the two real course-2 runs only '
+        '(docs/sim_to_real.md); on courses 1 and 3 it predicts runs it has never seen. Every '
+        "simulation here starts at rest on the course's first waypoint (docs/sim_to_real.md "
+        'starts from where the real course-2 runs started, so its numbers differ slightly). '
+        'On course 1 the robot with pure pursuit was stopped by hand: no CCT, and its max '
+        'error of 2.312 m is where it left the course.',
+        '',
+        comparison_table(robot, markdown=True, run_header='course', path_rms=False),
+        '',
+    ]
 
 
 def _group_runs(table: Mapping[str, object], key: str) -> list[Mapping[str, object]]:

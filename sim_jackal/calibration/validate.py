@@ -27,7 +27,7 @@ from sim_jackal.dynamic.params import JackalParams
 from sim_jackal.kinematic import KinematicParams
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
+    from collections.abc import Mapping, Sequence
 
     from hrbr_fuzzy_nav.metrics import Score
     from hrbr_fuzzy_nav.types import FloatArray
@@ -44,6 +44,7 @@ __all__ = [
     'error_profile',
     'make_model',
     'path_distance_m',
+    'prediction_row',
     'simulate_run',
 ]
 
@@ -235,38 +236,104 @@ def path_distance_m(
     return float(np.sqrt(np.mean(pooled * pooled)))
 
 
-def comparison_table(rows: Sequence[dict[str, float | str | bool]], *, markdown: bool) -> str:
+def _number(value: object) -> float:
+    """A table cell's number, NaN when it is missing (None) or not a number."""
+    return float(value) if isinstance(value, float | int) else math.nan
+
+
+def prediction_row(
+    model: str,
+    run: str,
+    law: str,
+    sim: Mapping[str, object],
+    real: Mapping[str, object],
+    *,
+    path_rms_m: float = math.nan,
+) -> dict[str, float | str | bool]:
+    """A row of :func:`comparison_table` from two sets of the paper's metrics.
+
+    For predictions that are not a :class:`Comparison` (the paper's simulation, the runs of
+    ``hrbr-nav compare`` against Table 10's experiments).
+
+    Args:
+        model: what predicted (the model column).
+        run: the run or course (the run column).
+        law: the law driven.
+        sim: the prediction's ``rmse_m``, ``max_error_m``, ``cct_s`` (missing or None: NaN).
+        real: the real run's, the same keys.
+        path_rms_m: RMS distance between the driven paths [m], NaN if unknown.
+
+    Returns:
+        The keys :meth:`Comparison.metrics` gives the table; ratios NaN where a number is
+        missing.
+    """
+    row: dict[str, float | str | bool] = {'model': model, 'run': run, 'law': law}
+    for metric, suffix in (('rmse', 'm'), ('max_error', 'm'), ('cct', 's')):
+        predicted = _number(sim.get(f'{metric}_{suffix}'))
+        measured = _number(real.get(f'{metric}_{suffix}'))
+        row[f'{metric}_sim_{suffix}'] = predicted
+        row[f'{metric}_real_{suffix}'] = measured
+        row[f'{metric}_ratio'] = predicted / measured if measured else math.nan
+    row['path_rms_m'] = path_rms_m
+    return row
+
+
+def _pair(sim: object, real: object, ratio: object, digits: int) -> str:
+    """``sim / real (×ratio)``, ``—`` for whatever is missing."""
+    cells = [_number(sim), _number(real)]
+    text = ' / '.join('—' if not math.isfinite(v) else f'{v:.{digits}f}' for v in cells)
+    factor = _number(ratio)
+    return text if not math.isfinite(factor) else f'{text} (×{factor:.2f})'
+
+
+def comparison_table(
+    rows: Sequence[Mapping[str, object]],
+    *,
+    markdown: bool,
+    run_header: str = 'run',
+    path_rms: bool = True,
+) -> str:
     """Predicted vs real as a table (Markdown, or aligned text for a terminal).
+
+    Also the table of ``hrbr-nav compare``'s report where the paper's simulation and this
+    project's models stand beside the robot (the paper's Table 10 experiments); a missing
+    number (None or NaN, e.g. a CCT the paper does not have) is shown as ``—``.
 
     Args:
         rows: :meth:`Comparison.metrics` mappings (other keys are ignored), in order.
         markdown: a Markdown table instead of aligned text.
+        run_header: the header of the run column.
+        path_rms: include the path RMS column (``path_rms_m``).
 
     Returns:
         The table, one line per row.
     """
     header = [
         'model',
-        'run',
+        run_header,
         'RMSE m sim / real (ratio)',
         'max error m sim / real (ratio)',
         'CCT s sim / real (ratio)',
-        'path RMS m',
     ]
+    if path_rms:
+        header.append('path RMS m')
     lines: list[list[str]] = []
     for row in rows:
-        lines.append(
-            [
-                str(row['model']),
-                f'{row["run"]} ({row["law"]})',
-                f'{row["rmse_sim_m"]:.4f} / {row["rmse_real_m"]:.4f} (×{row["rmse_ratio"]:.2f})',
-                f'{row["max_error_sim_m"]:.4f} / {row["max_error_real_m"]:.4f} '
-                f'(×{row["max_error_ratio"]:.2f})',
-                f'{row["cct_sim_s"]:.2f} / {row["cct_real_s"]:.2f} '
-                f'({100.0 * (float(row["cct_ratio"]) - 1.0):+.2f} %)',
-                '—' if not math.isfinite(float(row['path_rms_m'])) else f'{row["path_rms_m"]:.4f}',
-            ]
-        )
+        cct_ratio = _number(row['cct_ratio'])
+        cct = _pair(row['cct_sim_s'], row['cct_real_s'], None, 2)
+        if math.isfinite(cct_ratio):
+            cct += f' ({100.0 * (cct_ratio - 1.0):+.2f} %)'
+        line = [
+            str(row['model']),
+            f'{row["run"]} ({row["law"]})',
+            _pair(row['rmse_sim_m'], row['rmse_real_m'], row['rmse_ratio'], 4),
+            _pair(row['max_error_sim_m'], row['max_error_real_m'], row['max_error_ratio'], 4),
+            cct,
+        ]
+        if path_rms:
+            path = _number(row['path_rms_m'])
+            line.append('—' if not math.isfinite(path) else f'{path:.4f}')
+        lines.append(line)
     if markdown:
         out = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
         out.extend('| ' + ' | '.join(line) + ' |' for line in lines)

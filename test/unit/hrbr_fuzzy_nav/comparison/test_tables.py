@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from hrbr_fuzzy_nav.comparison.plan import CompareSettings, plan_jobs
 from hrbr_fuzzy_nav.comparison.tables import (
+    ROBOT_PRESET_VARIANT,
     TABLE_SCHEMA,
     build_table,
     format_table_md,
@@ -111,3 +113,67 @@ def test_build_table_percent_change_from_made_up_metrics() -> None:
     assert '| course2_c | RMSE | -50.0 % | -40.0 % | -40.0 % | yes |' in text
     with pytest.raises(InputError, match='results'):
         build_table(settings, jobs, results[:1], executor_name='test', wall_time_s=1.0)
+
+
+def test_robot_rows_put_paper_default_and_preset_beside_table_10(tmp_path: Path) -> None:
+    settings = CompareSettings(courses=('course2_c', 'step_3m'), sweeps=False, variants=True)
+    jobs = plan_jobs(settings, work_dir=tmp_path)
+    preset = [j for j in jobs if j.variant == ROBOT_PRESET_VARIANT]
+    assert {j.spec.model for j in preset} == {'kinematic'}
+    assert {Path(str(j.spec.vehicle_config)).name for j in preset} == {'kinematic_real.yaml'}
+    # Made-up metrics: the default model 0.05 m, the preset 0.02 m (fuzzy) and 0.03 m (pp).
+    default = {'hrbr_fuzzy': _score(0.05, 0.2, 53.0), 'pure_pursuit': _score(0.05, 0.2, 53.0)}
+    calibrated = {'hrbr_fuzzy': _score(0.02, 0.1, 52.0), 'pure_pursuit': _score(0.03, 0.1, 53.0)}
+    results = [
+        _fake_result(
+            j.course,
+            j.spec.law,
+            (calibrated if j.variant == ROBOT_PRESET_VARIANT else default)[j.spec.law],
+        )
+        for j in jobs
+    ]
+    table = build_table(settings, jobs, results, executor_name='test', wall_time_s=1.0)
+    robot = table['robot']
+    assert isinstance(robot, list)
+    # step_3m is not a paper course: no robot to compare with; course 2 × 2 laws × 3 sources.
+    assert [(r['run'], r['law'], r['source']) for r in robot] == [
+        (course, law, source)
+        for course in ('course2_c',)
+        for law in ('hrbr_fuzzy', 'pure_pursuit')
+        for source in ('paper', 'default', 'preset')
+    ]
+    fuzzy_preset = robot[2]
+    robot_fuzzy = TABLE_10[2, 'exp']['hrbr_fuzzy']
+    assert fuzzy_preset['rmse_real_m'] == robot_fuzzy.rmse_m
+    # 0.02 / 0.0195 = 1.0256; CCT 52.0 / 52.4711 = 0.99102
+    assert fuzzy_preset['rmse_ratio'] == pytest.approx(0.02 / 0.0195)
+    assert fuzzy_preset['cct_ratio'] == pytest.approx(52.0 / 52.4711)
+    assert robot[0]['rmse_ratio'] == pytest.approx(0.0306 / 0.0195)
+    text = format_table_md(table)
+    assert "## Against the robot (paper Table 10's experiments)" in text
+    assert (
+        '| kinematic preset (config/kinematic_real.yaml) | course2_c (hrbr_fuzzy) '
+        '| 0.0200 / 0.0195 (×1.03) | 0.1000 / 0.1269 (×0.79) | 52.00 / 52.47 (-0.90 %) |'
+    ) in text
+    assert (
+        "| paper's simulation (Table 10) | course2_c (pure_pursuit) "
+        '| 0.0510 / 0.0245 (×2.08) | 0.2289 / 0.1122 (×2.04) | 53.28 / 52.91 (+0.69 %) |'
+    ) in text
+    assert '| dynamic, default (this project) | course2_c (hrbr_fuzzy) | 0.0500 / 0.0195' in text
+
+
+def test_robot_rows_without_variants_and_a_missing_cct() -> None:
+    settings = CompareSettings(courses=('course1_figure8',), sweeps=False)
+    jobs = plan_jobs(settings)
+    results = [_fake_result(j.course, j.spec.law, _score(0.1, 0.3, 10.0)) for j in jobs]
+    table = build_table(settings, jobs, results, executor_name='test', wall_time_s=1.0)
+    robot = table['robot']
+    assert isinstance(robot, list)
+    assert [r['source'] for r in robot] == ['paper', 'default', 'paper', 'default']
+    # Course 1 pure pursuit on the robot: stopped by hand, no CCT in Table 10.
+    assert TABLE_10[1, 'exp']['pure_pursuit'].cct_s is None
+    assert math.isnan(float(robot[3]['cct_ratio']))
+    assert (
+        '| dynamic, default (this project) | course1_figure8 (pure_pursuit) '
+        '| 0.1000 / 0.1078 (×0.93) | 0.3000 / 2.3120 (×0.13) | 10.00 / — |'
+    ) in format_table_md(table)
