@@ -136,7 +136,8 @@ class SimNode(Node):
         self._reset_requested = True
         self.get_logger().info(
             f'{self.vehicle.name} model, odometry at {1.0 / self.period_s:g} Hz, '
-            f'real-time factor {values["real_time_factor"]}, lockstep {values["lockstep"]}'
+            f'real-time factor {values["real_time_factor"]}, lockstep {values["lockstep"]}, '
+            f'vehicle config {values["vehicle_config"] or "shipped"}'
         )
 
     # -- parameters -------------------------------------------------------------------
