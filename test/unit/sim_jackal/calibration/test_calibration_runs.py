@@ -102,8 +102,8 @@ def _odometry_cdr(  # noqa: PLR0917 - one message's fields
     return bytes(TYPESTORE.serialize_cdr(msg, ODOMETRY))
 
 
-def _plant_trace(plant: KinematicParams, law: str) -> tuple[FloatArray, ...]:
-    course = load_course('course2_c')
+def _plant_trace(plant: KinematicParams, law: str, course_name: str) -> tuple[FloatArray, ...]:
+    course = load_course(course_name)
     params = LawParams(linear_velocity=course.speed_mps)
     result = run_course(
         course,
@@ -126,10 +126,15 @@ def _plant_trace(plant: KinematicParams, law: str) -> tuple[FloatArray, ...]:
 
 
 def record_plant_bag(
-    path: Path, *, timed: bool, plant: KinematicParams = PLANT, law: str = 'pure_pursuit'
+    path: Path,
+    *,
+    timed: bool,
+    plant: KinematicParams = PLANT,
+    law: str = 'pure_pursuit',
+    course: str = 'course2_c',
 ) -> Path:
-    """Drive the plant on course C and record it, timed or pose-only (module docstring)."""
-    t_s, x_m, y_m, yaw_rad, omega = _plant_trace(plant, law)
+    """Drive the plant on ``course`` (C) and record it, timed or pose-only (module docstring)."""
+    t_s, x_m, y_m, yaw_rad, omega = _plant_trace(plant, law, course)
     topics = {'/odometry/filtered': ODOMETRY, '/cmd_vel': TWIST}
     with BagRecorder(path, topics=topics) as recorder:
         row = 0
@@ -347,3 +352,76 @@ def test_unfittable_bags_exit_2_naming_the_entry(  # noqa: PLR0917 - parametrize
 def test_fit_refuses_no_runs() -> None:
     with pytest.raises(SimConfigError, match='no runs'):
         fit_runs([], model='kinematic')
+
+
+def _markdown_row(text: str, first_cells: str) -> list[str]:
+    """The cells of the one Markdown table row starting with ``first_cells``."""
+    (line,) = [line for line in text.splitlines() if line.startswith(f'| {first_cells} |')]
+    return [cell.strip() for cell in line.strip('|').split('|')]
+
+
+def test_sim_report_tables_agree_with_sim_validate(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # A reduced report: two pose-only runs of the plant on the short figure eight (a paper
+    # course, so the paper's row is there too), two evaluations per leave-one-out fit.
+    import json
+
+    import yaml
+
+    from hrbr_fuzzy_nav.resources import config_dir
+
+    for law in ('pure_pursuit', 'hrbr_fuzzy'):
+        record_plant_bag(tmp_path / law, timed=False, law=law, course='course1_figure8')
+    manifest = write_manifest(
+        tmp_path / 'runs.yaml',
+        [
+            {'name': name, 'bag': law, 'course': 'course1_figure8', 'law': law}
+            for name, law in (('pp_8', 'pure_pursuit'), ('fzy_8', 'hrbr_fuzzy'))
+        ],
+    )
+    preset = config_dir() / 'kinematic_real.yaml'
+    docs, figure = tmp_path / 'docs' / 'report.md', tmp_path / 'docs' / 'figures' / 'r.png'
+    docs.parent.mkdir()
+    report = ['sim', 'report', '--runs', str(manifest), '--docs', str(docs)]
+    report += ['--figure', str(figure), '--loo-evaluations', '2', '--no-dynamic-loo']
+    report += ['--kinematic-preset', str(preset)]
+    report += ['--dynamic-preset', str(config_dir() / 'jackal_real.yaml')]
+    assert main(report) == 0
+    capsys.readouterr()
+    text = docs.read_text(encoding='utf-8')
+    assert '![paths and e(s)](figures/r.png)' in text
+    assert figure.stat().st_size > 10_000
+    validate = ['sim', 'validate', '--runs', str(manifest), '--model', 'kinematic']
+    assert main([*validate, '--vehicle-config', str(preset), '--json']) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines() if line]
+    assert [row['run'] for row in rows] == ['pp_8', 'fzy_8']
+    for row in rows:
+        cells = _markdown_row(
+            text, f'kinematic preset (config/kinematic_real.yaml) | {row["run"]} ({row["law"]})'
+        )
+        assert cells[2] == (
+            f'{row["rmse_sim_m"]:.4f} / {row["rmse_real_m"]:.4f} (×{row["rmse_ratio"]:.2f})'
+        )
+        assert cells[3].startswith(f'{row["max_error_sim_m"]:.4f} / {row["max_error_real_m"]:.4f}')
+        assert cells[4].startswith(f'{row["cct_sim_s"]:.2f} / {row["cct_real_s"]:.2f}')
+        assert cells[5] == f'{row["path_rms_m"]:.4f}'
+        off = 100 * abs(row['rmse_ratio'] - 1.0)
+        assert f'- kinematic preset, {row["run"]}: RMSE off by {off:.1f} %' in text
+    # The paper's simulation on course 1 (Table 10) against the same real metrics.
+    fuzzy = rows[1]
+    cells = _markdown_row(text, "paper's simulation (Table 10) | fzy_8 (hrbr_fuzzy)")
+    assert cells[2] == (
+        f'0.0828 / {fuzzy["rmse_real_m"]:.4f} (×{0.0828 / fuzzy["rmse_real_m"]:.2f})'
+    )
+    assert cells[5] == '—'
+    # Fitted values as recorded in the preset; one leave-one-out row per run left out.
+    fitted = yaml.safe_load(preset.read_text(encoding='utf-8'))['calibration']['fitted']
+    cells = _markdown_row(text, 'kinematic | `speed_gain`')
+    assert cells[2:4] == [
+        f'{fitted["speed_gain"]["value"]:.4f}',
+        f'{fitted["speed_gain"]["sigma"]:.4f}',
+    ]
+    assert _markdown_row(text, 'kinematic | fzy_8')[3] == 'pp_8'
+    assert _markdown_row(text, 'kinematic | pp_8')[3] == 'fzy_8'
+    assert '| dynamic | pp_8 |' not in text  # --no-dynamic-loo
