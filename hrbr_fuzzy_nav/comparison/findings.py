@@ -348,7 +348,7 @@ def _robot_findings(table: Mapping[str, object]) -> list[str]:
         f'RMSE on course 2 and {ratios(paper, c3)} on course 3 (pure pursuit / fuzzy). The '
         f'kinematic preset, calibrated to the two course-2 runs, gives {ratios(preset, c2)} '
         f'there and, on course 3, which it has never seen, {ratios(preset, c3)} (robot '
-        f'{format_value(real(c3, pp))} / {format_value(real(c3, fz))} m), CCT {cct(c3)}, with '
+        f'{format_value(real(c3, pp))} / {format_value(real(c3, fz))} m), CCT {cct(c3)}, '
         'and the fuzzy law ahead (RMSE change '
         f'{format_percent(percent_change(sim(c3, pp), sim(c3, fz)))}, robot '
         f'{format_percent(percent_change(real(c3, pp), real(c3, fz)))}). On course 1, the '
