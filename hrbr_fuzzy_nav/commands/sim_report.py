@@ -212,6 +212,66 @@ def _target_lines(comparisons: list[Comparison]) -> list[str]:
     return lines
 
 
+def _objective_investigation() -> list[str]:
+    """What other fit objectives do to the leave-one-run-out predictions (measured once)."""
+    rows = (
+        (
+            'shipped: e(s) pointwise and path length (the table above)',
+            '0.93',
+            '0.87',
+            '0.80',
+            '0.86',
+        ),
+        ('+ RMSE term, tolerance 5 %', '0.87', '0.76', '', ''),
+        ('+ RMSE term, tolerance 20 %', '0.88', '0.78', '', ''),
+        ('+ RMSE 5 % and max error 20 %', '0.86', '0.88', '0.74', '0.62'),
+        ('+ max error term, tolerance 10 %', '0.77', '0.50', '', ''),
+        ('+ moving RMS of e(s) over 2 m', '0.97', '0.81', '0.75', '0.86'),
+        ('moving RMS over 2 m instead of the pointwise e(s)', '1.04', '0.82', '', ''),
+        ('shipped, control at 20.6 Hz (the rate the poses came at)', '0.98', '0.84', '', ''),
+    )
+    table = [
+        '| objective | kinematic fzy_C → pp_C | kinematic pp_C → fzy_C | dynamic fzy_C → pp_C '
+        '| dynamic pp_C → fzy_C |',
+        '|---|---|---|---|---|',
+    ]
+    for name, *ratios in rows:
+        cells = ' | '.join(f'×{r}' if r else '—' for r in ratios)
+        table.append(f'| {name} | {cells} |')
+    return [
+        '## Is the objective the cause?',
+        '',
+        'Both presets under-predict the RMSE, the fuzzy run most. A pointwise match of e(s) '
+        'shrinks the amplitude where the phase of a corner is uncertain, so the objective '
+        'itself is a suspect. Each objective below was judged only by leave-one-run-out (same '
+        'protocol as above: from the preset, no global stage, 20 / 4 evaluations; predicted '
+        "RMSE ÷ the robot's, fitted on one run → predicting the other). The metric terms are "
+        '√N · (metric_sim / metric_real − 1) / tolerance per run, N the grid size, as the '
+        'path-length term; the moving RMS is the e(s) envelope, sim − real, over 2 m windows, '
+        "divided by the run's RMSE (amplitude without phase). No new free parameters: the "
+        'same three per model.',
+        '',
+        *table,
+        '',
+        'No objective improves both directions for either model, so the shipped objective and '
+        'the presets stay. The metric terms reach ×1.00 on the run they are fitted to and carry '
+        'worse to the other law: they buy the amplitude by moving the parameters (the dynamic '
+        'delay from 33 / 20 ms to 64 / 46 ms fitted on fuzzy / pure pursuit, the kinematic '
+        'speed gain fitted on pure pursuit up to 0.83, which halves the fuzzy prediction), not '
+        'by reproducing the corner overshoots. '
+        'The envelope helps the transfer from the fuzzy run to pure pursuit and not the other '
+        'way. Fitted on one law alone the kinematic speed gain is 0.751 ± 0.025 (fuzzy) or '
+        '0.782 ± 0.006 (pure pursuit) with the shipped objective, and a faster model tracks '
+        'the fuzzy law more tightly: with three physical parameters the two runs pull apart, '
+        'and the preset is their compromise. A lower control rate is not it either: at the '
+        '20.6 Hz the poses came at, the fuzzy prediction gets smaller. What is left is '
+        "something the models lack in how the robot answers the fuzzy law's sharper ω, or "
+        'run-to-run variation of the robot, which two runs cannot tell apart. Numbers from '
+        '`scripts/sim_objective_loo.py` (e.g. `--model kinematic --rmse-tol 0.05 --max-tol '
+        '0.2`), not recomputed by this report.',
+    ]
+
+
 def _page(
     args: argparse.Namespace,
     *,
@@ -330,7 +390,9 @@ def _page(
         '0.05–0.07 m (figure), and its straights sit closer to the line; nothing in the bounds '
         'reproduces those and the pure pursuit corners at once. The fit matches e(s), and what '
         'it cannot explain it leaves out, which lowers the predicted RMSE: the kinematic '
-        'preset meets the 10 % target, the dynamic one misses 20 % on the fuzzy run.',
+        'preset meets the 10 % target, the dynamic one misses 20 % on the fuzzy run. Matching '
+        'the RMSE or the error envelope instead does not carry better to the other law (next '
+        'sections).',
         '',
         '## Leave one run out',
         '',
@@ -366,6 +428,7 @@ def _page(
                 f"×{min(ratios):.2f}–×{max(ratios):.2f} of the robot's (the preset fitted on "
                 'both: see the table above).'
             )
+    out += ['', *_objective_investigation()]
     out += [
         '',
         '## Reproduce',
