@@ -3,7 +3,10 @@
 :func:`build_table` assembles the JSON document (schema :data:`TABLE_SCHEMA`) from the jobs
 and their results; :func:`format_table_md` formats it. The percent change is the paper's
 Table 11 definition, 100 · (fuzzy − pure pursuit) / pure pursuit, applied to RMSE, max error
-and CCT (PAPER.md §7); the paper's own numbers come from :mod:`hrbr_fuzzy_nav.paper`.
+and CCT (PAPER.md §7); the paper's own numbers come from :mod:`hrbr_fuzzy_nav.paper`. The
+``robot`` rows put the paper's simulation, the default model and the calibrated kinematic preset
+(variant :data:`ROBOT_PRESET_VARIANT`) beside the real Jackal's Table 10 numbers, in the table of
+``hrbr-nav sim validate`` (:mod:`sim_jackal.calibration.validate`).
 """
 
 from __future__ import annotations
