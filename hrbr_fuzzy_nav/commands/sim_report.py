@@ -254,11 +254,11 @@ def _objective_investigation() -> list[str]:
         *table,
         '',
         'No objective improves both directions for either model, so the shipped objective and '
-        'the presets stay. The metric terms reach ×1.00 on the run they are fitted to and carry '
-        'worse to the other law: they buy the amplitude by moving the parameters (the dynamic '
-        'delay from 33 / 20 ms to 64 / 46 ms fitted on fuzzy / pure pursuit, the kinematic '
-        'speed gain fitted on pure pursuit up to 0.83, which halves the fuzzy prediction), not '
-        'by reproducing the corner overshoots. '
+        'the presets stay. The RMSE terms reach ×0.97–×1.00 on the run they are fitted to '
+        'and carry worse to the other law: they buy the amplitude by moving the parameters '
+        '(the dynamic delay from 33 / 20 ms to 64 / 46 ms fitted on fuzzy / pure pursuit, '
+        'the kinematic speed gain fitted on pure pursuit up to 0.83, which halves the fuzzy '
+        'prediction), not by reproducing the corner overshoots. '
         'The envelope helps the transfer from the fuzzy run to pure pursuit and not the other '
         'way. Fitted on one law alone the kinematic speed gain is 0.751 ± 0.025 (fuzzy) or '
         '0.782 ± 0.006 (pure pursuit) with the shipped objective, and a faster model tracks '
