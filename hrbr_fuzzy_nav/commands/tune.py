@@ -153,13 +153,14 @@ def tune_command(args: argparse.Namespace) -> int:
     _check(args)
     from contextlib import nullcontext  # noqa: PLC0415
 
+    from hrbr_fuzzy_nav.comparison.execute import dask_executor  # noqa: PLC0415
     from hrbr_fuzzy_nav.control.fuzzy import (  # noqa: PLC0415
         load_shipped_controller,
         read_fis,
         write_fis,
     )
     from hrbr_fuzzy_nav.errors import ParamError  # noqa: PLC0415
-    from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, dask_executor, tune  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, tune  # noqa: PLC0415
     from hrbr_fuzzy_nav.tuning.objective import plant_variants  # noqa: PLC0415
     from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415
         LawSetting,

@@ -16,14 +16,13 @@ batch as in the local run, only computed elsewhere.
 from __future__ import annotations
 
 from concurrent.futures import Executor
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 import time
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hrbr_fuzzy_nav.errors import InputError, ParamError
+from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.tuning.objective import (
     CostWeights,
     EvalTask,
@@ -36,7 +35,7 @@ from hrbr_fuzzy_nav.tuning.objective import (
 from hrbr_fuzzy_nav.tuning.vector import FisVector, LookaheadVector
 
 if TYPE_CHECKING:
-    from collections.abc import Callable, Iterator, Sequence
+    from collections.abc import Callable, Sequence
 
     from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
     from hrbr_fuzzy_nav.geometry.course import Course
@@ -44,7 +43,7 @@ if TYPE_CHECKING:
     from sim_jackal.dynamic.params import JackalParams
     from sim_jackal.kinematic import KinematicParams
 
-__all__ = ['Generation', 'TuneProblem', 'TuneResult', 'dask_executor', 'tune']
+__all__ = ['Generation', 'TuneProblem', 'TuneResult', 'tune']
 
 
 @dataclass(frozen=True)
@@ -125,36 +124,17 @@ class TuneResult:
     lookahead_distance: float
 
 
-@contextmanager
-def dask_executor(address: str) -> Iterator[Executor]:
-    """Yield a ``concurrent.futures`` executor on the Dask scheduler at ``address``.
-
-    Needs the optional ``cluster`` extra (the ``distributed`` package); the client is closed
-    on exit.
-
-    Raises:
-        InputError: ``distributed`` is missing or the scheduler cannot be reached.
-    """
-    import importlib  # noqa: PLC0415
-
-    try:
-        distributed = importlib.import_module('distributed')
-    except ImportError:
-        msg = '--dask: needs the optional "cluster" extra (the distributed package)'
-        raise InputError(msg) from None
-    try:
-        client: object = distributed.Client(address, timeout=10)
-    except (OSError, TimeoutError) as err:
-        msg = f'--dask {address}: cannot connect to the scheduler: {err}'
-        raise InputError(msg) from None
-    try:
-        executor = client.get_executor(pure=False)  # type: ignore[attr-defined]
-        if not isinstance(executor, Executor):  # pragma: no cover - distributed's contract
-            msg = f'--dask {address}: the client gave no concurrent.futures executor'
-            raise InputError(msg)
-        yield executor
-    finally:
-        client.close()  # type: ignore[attr-defined]
+def _nominal(reference: RunMetrics) -> RunMetrics:
+    """The nominal candidate's metrics (row 0 of the reference runs), one row per variant."""
+    return RunMetrics(
+        rmse_m=reference.rmse_m[0][None, :],
+        max_error_m=reference.max_error_m[0][None, :],
+        cct_s=reference.cct_s[0][None, :],
+        completed=reference.completed[0][None, :],
+        angular_accel=None
+        if reference.angular_accel is None
+        else reference.angular_accel[0][None, :],
+    )
 
 
 class _Evaluator:
@@ -234,15 +214,7 @@ class _Evaluator:
         per_course = self.metrics(candidates)
         total = np.zeros(len(candidates))
         for metrics, reference in zip(per_course, self.reference, strict=True):
-            ref = RunMetrics(
-                rmse_m=reference.rmse_m[0][None, :],
-                max_error_m=reference.max_error_m[0][None, :],
-                cct_s=reference.cct_s[0][None, :],
-                completed=reference.completed[0][None, :],
-                angular_accel=None
-                if reference.angular_accel is None
-                else reference.angular_accel[0][None, :],
-            )
+            ref = _nominal(reference)
             total += np.mean(run_costs(metrics, ref, self.problem.weights), axis=1)
         result: FloatArray = total / len(per_course)
         return result
@@ -258,7 +230,8 @@ def tune(
 
     Args:
         problem: the problem.
-        executor: runs the per-course batches (in this process if None; :func:`dask_executor`).
+        executor: runs the per-course batches (in this process if None; a Dask one:
+            :func:`hrbr_fuzzy_nav.comparison.execute.dask_executor`).
         on_generation: called after each generation (progress output).
 
     Raises:
@@ -297,16 +270,9 @@ def tune(
     # The nominal vector's cost, from the reference runs themselves (J of x = 0).
     reference_costs = np.zeros(1)
     for reference in evaluator.reference:
-        ref = RunMetrics(
-            rmse_m=reference.rmse_m[0][None, :],
-            max_error_m=reference.max_error_m[0][None, :],
-            cct_s=reference.cct_s[0][None, :],
-            completed=reference.completed[0][None, :],
-            angular_accel=None
-            if reference.angular_accel is None
-            else reference.angular_accel[0][None, :],
+        reference_costs += np.mean(
+            run_costs(reference, _nominal(reference), problem.weights), axis=1
         )
-        reference_costs += np.mean(run_costs(reference, ref, problem.weights), axis=1)
     nominal_cost = float(reference_costs[0]) / len(evaluator.reference)
     best_x = x0.copy()
     best_cost = nominal_cost
