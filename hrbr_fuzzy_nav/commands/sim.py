@@ -169,7 +169,7 @@ def format_calibration(result: CalibrationResult) -> str:
     return '\n'.join(lines)
 
 
-def calibrate_command(args: argparse.Namespace) -> int:  # noqa: PLR0912 - two modes
+def calibrate_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim calibrate``."""
     from sim_jackal.calibration import protocol as calibrate  # noqa: PLC0415 - lazy import
     from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415
@@ -212,16 +212,7 @@ def calibrate_command(args: argparse.Namespace) -> int:  # noqa: PLR0912 - two m
             protocol_name=name,
             initial=initial,
         )
-    text = calibrate.kinematic_config_text(result)
-    try:
-        with output.open('w' if args.force else 'x', encoding='utf-8') as stream:
-            stream.write(text)
-    except FileExistsError:
-        msg = f'{output}: exists already; give --force to overwrite it'
-        raise InputError(msg) from None
-    except OSError as err:
-        msg = f'{output}: cannot write: {err}'
-        raise InputError(msg) from None
+    _write(output, calibrate.kinematic_config_text(result), force=args.force)
     if args.json:
         print(json.dumps({**result.to_dict(), 'output': str(output)}, sort_keys=True))
     else:
