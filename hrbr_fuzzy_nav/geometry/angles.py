@@ -60,13 +60,27 @@ def wrap_to_pi(angle: float | FloatArray) -> float | FloatArray:
     return wrapped_value
 
 
+@overload
+def quaternion_to_yaw(qx: float, qy: float, qz: float, qw: float) -> float: ...
+
+
+@overload
+def quaternion_to_yaw(
+    qx: FloatArray, qy: FloatArray, qz: FloatArray, qw: FloatArray
+) -> FloatArray: ...
+
+
 def quaternion_to_yaw(
     qx: FloatArray | float, qy: FloatArray | float, qz: FloatArray | float, qw: FloatArray | float
-) -> FloatArray:
+) -> float | FloatArray:
     """Yaw (rotation about z, REP-103) of a quaternion, which need not be normalised.
 
     ``yaw = atan2(2 (w z + x y), w² + x² − y² − z²)``, the z-y-x Euler yaw; the scale of the
     quaternion cancels, so no normalisation is needed (a zero quaternion gives 0).
+
+    Four Python floats take the scalar path (:func:`math.atan2`, no numpy: this runs once per
+    odometry message in the controller, before its command goes out); anything else is
+    broadcast with numpy.
 
     Args:
         qx: quaternion x component(s).
@@ -75,8 +89,11 @@ def quaternion_to_yaw(
         qw: quaternion w component(s).
 
     Returns:
-        Yaw [rad] in [−π, π], as a float64 array of the broadcast shape (0-d for scalars).
+        Yaw [rad] in [−π, π]: a float for float components, else a float64 array of the
+        broadcast shape.
     """
+    if type(qx) is float and type(qy) is float and type(qz) is float and type(qw) is float:
+        return math.atan2(2.0 * (qw * qz + qx * qy), qw * qw + qx * qx - qy * qy - qz * qz)
     x, y, z, w = (np.asarray(q, dtype=np.float64) for q in (qx, qy, qz, qw))
     yaw: FloatArray = np.arctan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)
     return yaw

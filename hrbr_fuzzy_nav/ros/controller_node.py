@@ -89,6 +89,11 @@ class ControllerNode(Node):
         super().__init__('hrbr_controller')
         declare_settings(self, CONTROLLER_SETTINGS_SCHEMA)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._ros_clock = self.get_clock()
+        # One command message, refilled per command (publish sends a copy): no new message
+        # objects before each publish (docs/performance.md, the controller's latency).
+        self._cmd_msg = Twist()
+        self._cmd_stamped_msg = TwistStamped()
         self.settings = ControllerSettings().with_values(
             parameter_values(self, CONTROLLER_SETTINGS_SCHEMA)
         )
@@ -136,7 +141,12 @@ class ControllerNode(Node):
 
     # -- time and logging -------------------------------------------------------------
     def _now_s(self) -> float:
-        return self._steady.now().nanoseconds * 1e-9
+        """Steady time [s]: CLOCK_MONOTONIC, the clock of ``self._steady`` and the timers.
+
+        Read with :func:`time.monotonic` rather than through ``self._steady.now()``: the same
+        clock without an rclpy ``Time`` object per message (``docs/performance.md``).
+        """
+        return time.monotonic()
 
     def _log_throttled(self, key: str, text: str, period_s: float = 5.0) -> None:
         now_s = self._now_s()
@@ -330,14 +340,16 @@ class ControllerNode(Node):
     def _publish_command(self, command: Command) -> None:
         if not (math.isfinite(command.linear_vel) and math.isfinite(command.angular_vel)):
             command = STOP_COMMAND  # the supervisor already guarantees this; never send NaN
+        msg: Twist | TwistStamped
         if self.settings.cmd_vel_stamped:
             msg = command_to_twist_stamped(
                 command,
-                stamp=self.get_clock().now().to_msg(),
+                stamp=self._ros_clock.now().to_msg(),
                 frame_id=self.settings.base_frame_id,
+                into=self._cmd_stamped_msg,
             )
         else:
-            msg = command_to_twist(command)
+            msg = command_to_twist(command, into=self._cmd_msg)
         self._cmd_pub.publish(msg)
         self.commands_published += 1
 

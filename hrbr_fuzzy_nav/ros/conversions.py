@@ -96,22 +96,29 @@ def odometry_to_pose2d(msg: Odometry) -> Pose2D:
             f'(x={qx!r}, y={qy!r}, z={qz!r}, w={qw!r})'
         )
         raise ControlError(text)
-    yaw_rad = float(quaternion_to_yaw(qx, qy, qz, qw))
+    yaw_rad = quaternion_to_yaw(qx, qy, qz, qw)
     if yaw_rad == -math.pi:  # atan2 may return −π; the project's range is (−π, π]
         yaw_rad = math.pi
     return Pose2D(x=x_m, y=y_m, yaw=yaw_rad)
 
 
-def command_to_twist(cmd: Command) -> Twist:
-    """A velocity command → ``geometry_msgs/Twist`` (``linear.x``, ``angular.z``; rest zero)."""
-    twist = Twist()
+def command_to_twist(cmd: Command, *, into: Twist | None = None) -> Twist:
+    """A velocity command → ``geometry_msgs/Twist`` (``linear.x``, ``angular.z``; rest zero).
+
+    Args:
+        cmd: the command.
+        into: a message to fill in place and return instead of a new one (a publisher sends a
+            copy, so one message can carry every command); its other fields are left as they
+            are (zero, if only this function ever wrote it).
+    """
+    twist = Twist() if into is None else into
     twist.linear.x = float(cmd.linear_vel)
     twist.angular.z = float(cmd.angular_vel)
     return twist
 
 
 def command_to_twist_stamped(
-    cmd: Command, *, stamp: Time, frame_id: str = 'base_link'
+    cmd: Command, *, stamp: Time, frame_id: str = 'base_link', into: TwistStamped | None = None
 ) -> TwistStamped:
     """A velocity command → ``geometry_msgs/TwistStamped`` (what a Jazzy Jackal subscribes to).
 
@@ -119,14 +126,17 @@ def command_to_twist_stamped(
         cmd: the command.
         stamp: the header stamp (``node.get_clock().now().to_msg()``, or :func:`ns_to_stamp`).
         frame_id: the header frame (the body frame the command is expressed in).
+        into: a message to fill in place and return instead of a new one (as for
+            :func:`command_to_twist`).
 
     Returns:
         The message.
     """
-    msg = TwistStamped()
+    msg = TwistStamped() if into is None else into
     msg.header.stamp = stamp
-    msg.header.frame_id = frame_id
-    msg.twist = command_to_twist(cmd)
+    if msg.header.frame_id != frame_id:
+        msg.header.frame_id = frame_id
+    command_to_twist(cmd, into=msg.twist)
     return msg
 
 

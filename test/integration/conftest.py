@@ -174,3 +174,24 @@ def ros_graph(tmp_path: Path) -> Iterator[RosGraph]:
         yield graph
     finally:
         graph.close()
+
+
+LOCKSTEP_EXACT_METRICS = (
+    'rmse_m',
+    'max_error_m',
+    'cct_s',
+    'rms_nearest_m',
+    'max_nearest_m',
+    'path_length_m',
+    'n_scored',
+    # Metrics of the commands: computed in simulated time on the commands up to completion,
+    # so a lockstep run across processes gives the in-process run's numbers (issue 9).
+    'mean_abs_angular_accel_radps2',
+    'saturation_fraction',
+)
+
+
+@pytest.fixture
+def lockstep_exact_metrics() -> tuple[str, ...]:
+    """The score keys a lockstep run across processes reproduces from the in-process run."""
+    return LOCKSTEP_EXACT_METRICS

@@ -23,18 +23,6 @@ if TYPE_CHECKING:
 
 pytestmark = pytest.mark.ros
 
-POSE_METRICS = (
-    'rmse_m',
-    'max_error_m',
-    'cct_s',
-    'rms_nearest_m',
-    'max_nearest_m',
-    'path_length_m',
-    'n_scored',
-)
-COMMAND_METRICS = ('mean_abs_angular_accel_radps2', 'saturation_fraction')
-"""Metrics of the commands: computed in simulated time on the commands up to completion, so
-a lockstep run across processes gives the in-process run's numbers (issue 9)."""
 LATCHED = QoSProfile(
     depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
 )
@@ -44,7 +32,7 @@ LATCHED = QoSProfile(
     ('course', 'law'), [('course1_figure8', 'hrbr_fuzzy'), ('step_3m', 'pure_pursuit')]
 )
 def test_lockstep_across_processes_equals_the_in_process_run(
-    tmp_path: Path, course: str, law: str
+    tmp_path: Path, course: str, law: str, lockstep_exact_metrics: tuple[str, ...]
 ) -> None:
     result = run_closed_loop(
         course=course,
@@ -60,7 +48,7 @@ def test_lockstep_across_processes_equals_the_in_process_run(
     logs = {p.stem: p.read_text(encoding='utf-8') for p in (tmp_path / 'run').glob('*.log')}
     assert 'lockstep: no command in time' not in logs['jackal_sim'], logs['jackal_sim']
     assert 'stopping the robot' not in logs['hrbr_controller'], logs['hrbr_controller']
-    for key in (*POSE_METRICS, *COMMAND_METRICS):
+    for key in lockstep_exact_metrics:
         assert result.score[key] == pytest.approx(local[key], rel=0.0, abs=1e-6), key
     # A plain Twist has only the evaluator's receive time, placed on the sim clock after the
     # odometry received before it; in a fast lockstep run the next odometry can reach the

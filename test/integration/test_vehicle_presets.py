@@ -23,19 +23,6 @@ if TYPE_CHECKING:
 
 pytestmark = pytest.mark.ros
 
-LOCKSTEP_EQUAL = (
-    'rmse_m',
-    'max_error_m',
-    'cct_s',
-    'rms_nearest_m',
-    'max_nearest_m',
-    'path_length_m',
-    'n_scored',
-    'mean_abs_angular_accel_radps2',
-    'saturation_fraction',
-)
-"""Metrics a lockstep run across processes reproduces exactly (test_closed_loop.py)."""
-
 
 def _json_line(out: str) -> dict[str, object]:
     lines = [line for line in out.splitlines() if line.startswith('{')]
@@ -68,6 +55,7 @@ def test_closed_loop_with_a_preset_equals_the_in_process_run(  # noqa: PLR0917
     preset: str,
     course: str,
     law: str,
+    lockstep_exact_metrics: tuple[str, ...],
 ) -> None:
     config = config_dir() / preset
     local = _in_process(capsys, course, law, model, config)
@@ -102,5 +90,5 @@ def test_closed_loop_with_a_preset_equals_the_in_process_run(  # noqa: PLR0917
     assert f'{model} model, ' in sim_log, sim_log
     assert f'lockstep True, vehicle config {config}' in sim_log, sim_log
     assert 'lockstep: no command in time' not in sim_log, sim_log
-    for key in LOCKSTEP_EQUAL:
+    for key in lockstep_exact_metrics:
         assert remote[key] == pytest.approx(local[key], rel=0.0, abs=1e-6), key

@@ -15,6 +15,7 @@ from rclpy.serialization import serialize_message
 from hrbr_fuzzy_nav.errors import ControlError
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
 from hrbr_fuzzy_nav.evaluation.replay import read_bag
+from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
 from hrbr_fuzzy_nav.ros.conversions import (
     command_to_twist,
     command_to_twist_stamped,
@@ -173,6 +174,45 @@ def test_command_twist_stamped_round_trip() -> None:
     assert (msg.twist.linear.x, msg.twist.angular.z) == (1.5, 0.75)
     assert twist_to_command(msg) == Command(1.5, 0.75)
     assert command_to_twist_stamped(Command(0, 0), stamp=Time()).header.frame_id == 'base_link'
+
+
+def test_a_reused_command_message_carries_each_new_command_exactly() -> None:
+    """The controller fills one message per command (``into=``): nothing of the last stays."""
+    stamped = TwistStamped()
+    first = command_to_twist_stamped(
+        Command(1.5, 0.75), stamp=ns_to_stamp(1_000_000_001), frame_id='a', into=stamped
+    )
+    second = command_to_twist_stamped(
+        Command(0.0, -2.0), stamp=ns_to_stamp(2_000_000_002), frame_id='b', into=stamped
+    )
+    assert first is stamped
+    assert second is stamped
+    assert (second.header.stamp.sec, second.header.stamp.nanosec) == (2, 2)
+    assert second.header.frame_id == 'b'
+    assert serialize_message(second) == serialize_message(
+        command_to_twist_stamped(
+            Command(0.0, -2.0), stamp=ns_to_stamp(2_000_000_002), frame_id='b'
+        )
+    )
+    plain = Twist()
+    assert command_to_twist(Command(1.0, 1.0), into=plain) is plain
+    assert serialize_message(
+        command_to_twist(Command(-1.0, 0.5), into=plain)
+    ) == serialize_message(command_to_twist(Command(-1.0, 0.5)))
+
+
+def test_odometry_yaw_is_a_python_float_equal_to_the_array_path() -> None:
+    """The scalar path (``math.atan2``, no numpy per message) agrees with the bag replay's."""
+    rng = np.random.default_rng(9)
+    quaternions = rng.normal(size=(2000, 4))
+    from_arrays = quaternion_to_yaw(*quaternions.T)
+    for q, expected in zip(quaternions, from_arrays, strict=True):
+        yaw = quaternion_to_yaw(*(float(c) for c in q))
+        assert type(yaw) is float
+        assert yaw == pytest.approx(float(expected), rel=0.0, abs=4.5e-16)
+    msg = Odometry()
+    msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = math.sin(0.6), math.cos(0.6)
+    assert type(odometry_to_pose2d(msg).yaw) is float
 
 
 # --------------------------------------------------------------------------- simulator state
