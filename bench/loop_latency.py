@@ -36,7 +36,9 @@ every round trip into inbound (DDS, wake-up, take), the node's work, the publish
 outbound, with the garbage collections of each phase; ``--variant`` tries changes of the
 controller without editing it (``gc_off``, ``gc_freeze``, ``no_diagnostics``, ``gc_auto``).
 
-Targets: controller p99 < 2 ms at 50 Hz; no dropped message at 1 kHz for 60 s.
+Targets: controller p99 < 2 ms at 50 Hz; no dropped message at 1 kHz for 60 s; the
+controller's p99 at most ×1.1 of the echo node's at 50 Hz and at 1 kHz, in the same run
+(issue 9).
 
 Usage: ``.venv/bin/python bench/loop_latency.py [--phase 5] [--duration 60] [--block 1]
 [--stages] [--variant gc_off] [--json]``
@@ -65,6 +67,8 @@ if TYPE_CHECKING:
 
 P99_TARGET_50HZ_MS = 2.0
 DROP_TARGET = 0
+P99_RATIO_TARGET = 1.1
+"""The controller's p99 round trip over the echo node's, same run, at 50 Hz and at 1 kHz."""
 WIGGLE_AMPLITUDE_M = 0.3
 WIGGLE_WAVELENGTH_M = 4.0
 ECHO_READY = 'echo node ready'
@@ -705,6 +709,14 @@ def _summarise(
             'value': p99_50,
             'target': f'< {P99_TARGET_50HZ_MS} ms',
             'met': p99_50 < P99_TARGET_50HZ_MS,
+        },
+        **{
+            f'p99_ratio_{phase}': {
+                'value': ratios[f'{phase}_p99_ms'],
+                'target': f'≤ ×{P99_RATIO_TARGET} of the echo node',
+                'met': ratios[f'{phase}_p99_ms'] <= P99_RATIO_TARGET,
+            }
+            for phase in ('50hz', '1khz')
         },
         'no_drop_1khz_sustained': {
             'value': lost,

@@ -372,9 +372,18 @@ def _section_latency(r: Mapping[str, object], targets: list[str]) -> list[str]:
         f'| controller p99 latency at 50 Hz | {p99.get("target")} | {_f(p99.get("value"), 3)} ms '
         f'(echo baseline {_f(echo50.get("p99_ms"), 3)} ms) | {_ok(p99.get("met"))} |'
     )
+    for phase, label in (('50hz', '50 Hz'), ('1khz', '1 kHz')):
+        ratio = _dict(t.get(f'p99_ratio_{phase}'))
+        if ratio:
+            targets.append(
+                f'| controller p99 / echo node p99 at {label} | {ratio.get("target")} | '
+                f'×{_f(ratio.get("value"), 2)} | {_ok(ratio.get("met"))} |'
+            )
+    sustained = by_key.get(('controller', '1khz_sustained'), {})
     targets.append(
         f'| controller at 1 kHz for {_f(r.get("duration_s"), 0)} s | {drop.get("target")} | '
-        f'{drop.get("value")} dropped | {_ok(drop.get("met"))} |'
+        f'{drop.get("value")} dropped, {sustained.get("unexplained")} unexplained | '
+        f'{_ok(drop.get("met"))} |'
     )
     return lines
 

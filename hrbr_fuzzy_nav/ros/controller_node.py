@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING
 from geometry_msgs.msg import PointStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
 import rclpy
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock, ClockType, ROSClock
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -57,6 +57,7 @@ from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
 
 if TYPE_CHECKING:
+    from builtin_interfaces.msg import Time
     from rcl_interfaces.msg import SetParametersResult
     from rclpy.parameter import Parameter
     from rclpy.timer import Timer
@@ -147,6 +148,21 @@ class ControllerNode(Node):
         clock without an rclpy ``Time`` object per message (``docs/performance.md``).
         """
         return time.monotonic()
+
+    def _stamp_now(self, stamp: Time) -> Time:
+        """Set ``stamp`` to the node clock's now and return it.
+
+        Without simulated time the ROS clock is the system clock (CLOCK_REALTIME), read here
+        with :func:`time.time_ns` instead of an rclpy ``Time`` and a new message per command;
+        with ``use_sim_time`` it is the clock's ``now()``.
+        """
+        clock = self._ros_clock
+        if isinstance(clock, ROSClock) and not clock.ros_time_is_active:
+            now_ns = time.time_ns()
+        else:
+            now_ns = clock.now().nanoseconds
+        stamp.sec, stamp.nanosec = divmod(now_ns, 1_000_000_000)
+        return stamp
 
     def _log_throttled(self, key: str, text: str, period_s: float = 5.0) -> None:
         now_s = self._now_s()
@@ -344,7 +360,7 @@ class ControllerNode(Node):
         if self.settings.cmd_vel_stamped:
             msg = command_to_twist_stamped(
                 command,
-                stamp=self._ros_clock.now().to_msg(),
+                stamp=self._stamp_now(self._cmd_stamped_msg.header.stamp),
                 frame_id=self.settings.base_frame_id,
                 into=self._cmd_stamped_msg,
             )

@@ -128,7 +128,15 @@ def test_loop_latency_keys(tmp_path: Path) -> None:
     for phase in result['phases']:
         assert phase['sent'] > 0
         assert {'p50_ms', 'p99_ms', 'dropped', 'matched'} <= set(phase)
-    assert set(result['targets']) == {'p99_50hz_below_2ms', 'no_drop_1khz_sustained'}
+    assert set(result['targets']) == {
+        'p99_50hz_below_2ms',
+        'p99_ratio_50hz',
+        'p99_ratio_1khz',
+        'no_drop_1khz_sustained',
+    }
+    ratio = result['targets']['p99_ratio_50hz']
+    assert ratio['value'] == pytest.approx(result['ratios']['50hz_p99_ms'])
+    assert ratio['met'] is (ratio['value'] <= 1.1)
 
 
 @pytest.mark.ros
