@@ -38,7 +38,8 @@ PLAN: tuple[tuple[str, tuple[str, ...], tuple[str, ...]], ...] = (
     ),
     ('pure_pursuit_step', (), ('--steps', '1000', '--repeats', '2')),
     ('sim_rtf', (), ('--sim-seconds', '2', '--repeats', '1')),
-    ('loop_latency', ('--phase', '5', '--duration', '60'), ('--phase', '2', '--duration', '3')),
+    ('controller_work', (), ('--messages', '100')),
+    ('loop_latency', ('--phase', '30', '--duration', '60'), ('--phase', '2', '--duration', '3')),
     ('node_memory', (), ('--time-limit', '2')),
     (
         'batch_runs',
@@ -330,6 +331,32 @@ def _section_sim(r: Mapping[str, object], targets: list[str]) -> list[str]:
     ]
 
 
+def _section_controller_work(r: Mapping[str, object]) -> list[str]:
+    results = _dict(r.get('results'))
+    ratios = _dict(r.get('ratios'))
+    lines = [
+        "## The controller's own work per message (`bench/controller_work.py`)",
+        '',
+        f"{r.get('law')} on course2_c, in process: from the odometry handler's call to the "
+        "return of its command's publish (no DDS in between; the diagnostics published after "
+        "the command are not in it). Baseline, same run: the echo node's relay (a new "
+        'TwistStamped, stamped, three fields, publish). Warm: messages back to back (the 1 kHz '
+        f'case); idle: {_f(float(r.get("idle_s", 0.0)) * 1e3, 0)} ms of sleep before each '  # type: ignore[arg-type]
+        'message (the 50 Hz case, caches cold).',
+        '',
+        '| regime | controller p50 / p99 [µs] | echo relay p50 / p99 [µs] | ratio (p50) |',
+        '|---|---|---|---|',
+    ]
+    for regime in ('warm', 'idle'):
+        by = _dict(results.get(regime))
+        c, e = _dict(by.get('controller')), _dict(by.get('echo'))
+        lines.append(
+            f'| {regime} | {_f(c.get("p50_us"), 1)} / {_f(c.get("p99_us"), 1)} | '
+            f'{_f(e.get("p50_us"), 1)} / {_f(e.get("p99_us"), 1)} | ×{_f(ratios.get(regime), 2)} |'
+        )
+    return [*lines, '']
+
+
 def _section_latency(r: Mapping[str, object], targets: list[str]) -> list[str]:
     phases = r.get('phases')
     rows = phases if isinstance(phases, list) else []
@@ -480,6 +507,7 @@ def render_report(
         'fuzzy_compare': _section_fuzzy_compare,
         'pure_pursuit_step': _section_step,
         'sim_rtf': lambda r: _section_sim(r, targets),
+        'controller_work': _section_controller_work,
         'loop_latency': lambda r: _section_latency(r, targets),
         'node_memory': _section_memory,
         'batch_runs': lambda r: _section_batch(r, targets),

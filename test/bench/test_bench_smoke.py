@@ -180,3 +180,20 @@ def test_batch_runs_keys() -> None:
     assert isinstance(target, dict)
     assert target['batch_size'] == 2
     assert 'batch_runs' in render_report({'batch_runs': result}, {}, quick=True)
+
+
+@pytest.mark.ros
+def test_controller_work_times_both_handlers_in_both_regimes() -> None:
+    result = _load('controller_work').measure_controller_work(messages=8, idle_s=0.001, rounds=1)
+    assert set(result['results']) == {'warm', 'idle'}
+    for by in result['results'].values():
+        assert set(by) == {'controller', 'echo'}
+        for stats in by.values():
+            assert 0.0 < stats['p50_us'] <= stats['p99_us']
+    for regime, ratio in result['ratios'].items():
+        by = result['results'][regime]
+        assert ratio == pytest.approx(by['controller']['p50_us'] / by['echo']['p50_us'], abs=0.01)
+    text = render_report({'controller_work': result}, {}, quick=True)
+    warm = result['results']['warm']
+    assert f'| warm | {warm["controller"]["p50_us"]:.1f} / ' in text
+    assert f'×{result["ratios"]["idle"]:.2f} |' in text
