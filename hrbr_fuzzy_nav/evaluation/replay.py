@@ -1021,8 +1021,10 @@ def _align_to_samples(
     command, and a loaded recorder falls behind) or, less often, just before the sample it
     answers. A controller answering each odometry message sends one command per sample, so
     the n-th command answers the n-th sample: commands are matched by count for as long as
-    the log order agrees with that (each within one sample early and :data:`_MAX_LAG`
-    late, and mostly within one); in lockstep that holds up to the stop sent at completion.
+    the log order agrees with that (each within :data:`_MAX_EARLY` samples early and
+    :data:`_MAX_LAG` late, and with a median lag within one sample, which a controller
+    slower or faster than the odometry does not keep); in lockstep that holds up to the stop
+    sent at completion.
     The commands after are placed by :func:`_align_by_cost`.
 
     Args:
@@ -1037,10 +1039,10 @@ def _align_to_samples(
     n = len(last_logged)
     count = np.arange(n, dtype=np.intp)
     lag = last_logged - count
-    agrees = (lag >= -1) & (lag <= _MAX_LAG) & (count < n_samples)
+    agrees = (lag >= -_MAX_EARLY) & (lag <= _MAX_LAG) & (count < n_samples)
     prefix = n if bool(np.all(agrees)) else int(np.argmin(agrees))
-    if prefix and float(np.median(lag[:prefix])) > 1.0:
-        prefix = 0  # mostly out of step: not one command per sample (a slower controller)
+    if prefix and abs(float(np.median(lag[:prefix]))) > 1.0:
+        prefix = 0  # mostly out of step: not one command per sample (a slower or faster one)
     out = np.array(count)
     if prefix < n:
         rest = _align_by_cost(last_logged[prefix:], repeats[prefix:], n_samples)
@@ -1048,9 +1050,14 @@ def _align_to_samples(
     return out
 
 
-_MAX_LAG = 50
+_MAX_LAG = 100
 """The most samples a command may be logged after the one it answers: a recorder stalled for
-1 s of 50 Hz odometry while a lockstep simulator and the controller went on (seen: 12)."""
+2 s of 50 Hz odometry while a lockstep simulator and the controller went on (seen: 69 with
+both cores busy)."""
+_MAX_EARLY = 25
+"""The most samples a command may be logged before the one it answers: the recorder's odometry
+subscription fell behind its command subscription (seen: 6 with both cores busy; a lockstep
+simulator cannot run ahead of the command, so this is the recorder's order, not the robot's)."""
 
 
 def _align_by_cost(

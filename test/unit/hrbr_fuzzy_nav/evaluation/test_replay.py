@@ -581,6 +581,26 @@ def test_in_simulation_commands_take_the_stamp_of_the_pose_they_answer() -> None
     assert kept.t_s[1] == pytest.approx(0.04 + 0.02)
 
 
+def test_lockstep_commands_logged_ahead_of_their_poses_still_take_their_stamps() -> None:
+    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+
+    # A loaded recorder: from sample 40 on its odometry subscription falls behind the command
+    # one by up to 6 samples (seen in a lockstep run with both cores busy), and later it
+    # stalls 60 samples on the commands; each command still answers its own sample.
+    n = 200
+    odom_header_s = 0.02 * np.arange(n)
+    odom_log_s = np.arange(n, dtype=np.float64)
+    behind = np.clip(np.arange(n) - 40, 0, 6)
+    behind[150:] = 0
+    cmd_log_s = np.arange(n) - behind + 0.5
+    cmd_log_s[100:110] = 160.5 + 0.01 * np.arange(10)  # logged 60 samples late
+    cmd_log_s = np.maximum.accumulate(cmd_log_s)
+    omega = np.sin(0.1 * np.arange(n))
+    commands = CommandLog(t_s=cmd_log_s, linear_vel=np.ones(n), angular_vel=omega)
+    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
+    np.testing.assert_allclose(moved.t_s[:100], odom_header_s[:100], atol=1e-12)
+
+
 def test_commands_that_do_not_follow_the_samples_one_to_one_are_placed_near_their_log_time() -> (
     None
 ):
