@@ -588,11 +588,11 @@ def test_lockstep_commands_logged_ahead_of_their_poses_still_take_their_stamps()
     # one by up to 6 samples (seen in a lockstep run with both cores busy), and later it
     # stalls 60 samples on the commands; each command still answers its own sample.
     n = 200
-    odom_header_s = 0.02 * np.arange(n)
+    odom_header_s = 0.02 * np.arange(n, dtype=np.float64)
     odom_log_s = np.arange(n, dtype=np.float64)
     behind = np.clip(np.arange(n) - 40, 0, 6)
     behind[150:] = 0
-    cmd_log_s = np.arange(n) - behind + 0.5
+    cmd_log_s = np.arange(n, dtype=np.float64) - behind + 0.5
     cmd_log_s[100:110] = 160.5 + 0.01 * np.arange(10)  # logged 60 samples late
     cmd_log_s = np.maximum.accumulate(cmd_log_s)
     omega = np.sin(0.1 * np.arange(n))
