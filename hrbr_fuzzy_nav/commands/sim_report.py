@@ -272,6 +272,84 @@ def _objective_investigation() -> list[str]:
     ]
 
 
+def _parameter_investigation() -> list[str]:
+    """What a fourth free physical parameter does to the dynamic fit (measured once)."""
+    rows = (
+        ('none (the preset: g, delay, c)', '—', '263.3', '0.83', '0.74', '0.80', '0.86'),
+        (
+            '`ground_friction_mu` [0.4, 1.2]',
+            '0.924 ± 0.053',
+            '258.7',
+            '0.83',
+            '0.74',
+            '0.83',
+            '0.82',
+        ),
+        (
+            '`pid_kp_nm_per_mps` [0.5, 20] N s',
+            '8.6 ± 6.2',
+            '268.0',
+            '0.80',
+            '0.73',
+            '0.77',
+            '0.87',
+        ),
+        ('`pid_ki_nm_per_m` [50, 1000] N', '101 ± 17', '291.1', '0.80', '0.87', '0.77', '0.67'),
+        (
+            '`wheel_torque_limit_nm` [2, 15] N m',
+            '3.64 ± 0.35',
+            '265.8',
+            '0.83',
+            '0.69',
+            '0.77',
+            '0.86',
+        ),
+    )
+    table = [
+        '| 4th free parameter [bounds] | fitted ± 1σ | ½‖r‖² | pp_C | fzy_C '
+        '| fzy_C → pp_C | pp_C → fzy_C |',
+        '|---|---|---|---|---|---|---|',
+    ]
+    for name, value, cost, *ratios in rows:
+        cells = ' | '.join(f'×{r}' for r in ratios)
+        table.append(f'| {name} | {value} | {cost} | {cells} |')
+    return [
+        '## Is a missing physical parameter the cause?',
+        '',
+        'The dynamic fit frees the command mapping and the delay; its yaw response otherwise '
+        'comes from the wheel PID loop (Kp 4 N s, Ki 500 N, torque limit 7 N m), the ground '
+        'friction (μ 0.85, skid) and the inertia. Each candidate the issue names was added as '
+        'a fourth free parameter within physical bounds, and the preset fit repeated as '
+        'shipped (from the kinematic preset, 10 evaluations, the shipped objective); then '
+        'leave-one-run-out from that fit (the protocol above). Predicted RMSE ÷ the '
+        "robot's on course C (both runs fitted), and fitted on one run → predicting the other:",
+        '',
+        *table,
+        '',
+        'None is shipped. μ leaves the optimum where it was (×0.83 / ×0.74); Kp and the torque '
+        'limit move the fuzzy prediction the wrong way (×0.73, ×0.69), Kp barely determined '
+        '(8.6 ± 6.2 N s; 1.5 fitted on the fuzzy run alone, 2.5 on pure pursuit), and none of '
+        'the three transfers better both ways. Only the integral gain meets 20 % on course C, '
+        "and only in a local minimum whose cost is 11 % above the preset's: it trades the delay"
+        ' (8 ± 11 ms instead of 42 ms) for an integral gain five times smaller, and fitted on '
+        "one law it predicts the other at ×0.77 / ×0.67, worse than the preset's ×0.80 / ×0.86 "
+        'both ways: a parameter that fits course C, not the robot. Fixed values on the preset '
+        '(no refit) show why: most move the two runs in opposite directions, and those that '
+        'raise both (a delay of 65 ms instead of 42, Ki 250 N) raise the cost (299, 281), i.e. '
+        "move the corners away from the robot's. μ 0.6 / 1.1 / 1.3 gives pure pursuit ×0.85 / "
+        '×0.83 / ×0.91 and fuzzy ×0.62 / ×0.83 / ×0.68; a torque limit of 2.5 / 12 N m ×0.96 / '
+        '×0.82 and ×0.54 / ×0.68; a wheel speed limit of 1.7 m/s (2.2) ×0.99 and ×0.56; Kp 1 / '
+        '8 N s ×0.84 / ×0.82 and ×0.71 / ×0.77; the whole wheel loop softer or stiffer (Kp and '
+        'Ki × 0.5 / × 2) ×0.84 / ×0.82 and ×0.71 / ×0.77 (cost 280 / 268); the 65 ms delay '
+        '×0.87 and ×0.77, Ki 250 N ×0.84 and ×0.80. Fitted to the fuzzy run alone the three-'
+        'parameter model reaches ×0.78 of its RMSE (pure pursuit alone: ×1.00): the fuzzy '
+        'corner overshoots, 0.09–0.13 m, are not a shape the dynamic model makes in phase with '
+        'the robot, whatever its wheel loop, friction or limits. Numbers from '
+        '`scripts/sim_dynamic_candidates.py` (`--free NAME`, `--screen NAME=VALUE`), not '
+        'recomputed by this report.',
+    ]
+
+
 def _page(
     args: argparse.Namespace,
     *,
@@ -391,8 +469,10 @@ def _page(
         'reproduces those and the pure pursuit corners at once. The fit matches e(s), and what '
         'it cannot explain it leaves out, which lowers the predicted RMSE: the kinematic '
         'preset meets the 10 % target, the dynamic one misses 20 % on the fuzzy run. Matching '
-        'the RMSE or the error envelope instead does not carry better to the other law (next '
-        'sections).',
+        'the RMSE or the error envelope instead does not carry better to the other law, and '
+        'neither does a fourth free parameter of the dynamic model (friction, a wheel PID '
+        'gain, the torque limit): the one that meets 20 % on course C, the PID integral '
+        'gain, is a worse optimum and transfers worse (next sections).',
         '',
         '## Leave one run out',
         '',
@@ -428,7 +508,7 @@ def _page(
                 f"×{min(ratios):.2f}–×{max(ratios):.2f} of the robot's (the preset fitted on "
                 'both: see the table above).'
             )
-    out += ['', *_objective_investigation()]
+    out += ['', *_objective_investigation(), '', *_parameter_investigation()]
     out += [
         '',
         '## Reproduce',
