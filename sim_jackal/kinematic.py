@@ -56,6 +56,11 @@ speed, Kp 4 N m s/m, Ki 500 N m/m, 7 N m torque limit) driving a quarter of the 
 robot has a natural frequency of about 33 rad/s, and traction (μ g ≈ 8.3 m/s²) limits a
 0 → 2 m/s step to roughly 0.25 s, so the response is of the order of 0.1 s. The shipped
 ``config/kinematic.yaml`` holds the values calibrated against the dynamic model.
+
+Optionally (``cmd_max_linear_accel_mps2``, ``cmd_max_angular_accel_radps2``, 0 = off by
+default) the delayed command is rate-limited as the Jackal's base controller does
+(jackal_control/config/control.yaml: 20 m/s², 25 rad/s²), in the one command FIFO both models
+share (:class:`sim_jackal.delay.CommandDelay`).
 """
 
 from __future__ import annotations
@@ -106,6 +111,10 @@ class KinematicParams:
         max_linear_vel_mps: forward speed limit [m/s], > 0.
         max_angular_vel_radps: yaw rate limit [rad/s], > 0.
         dt_s: internal integration step [s], in (0, 0.1].
+        cmd_max_linear_accel_mps2: command acceleration limit on v [m/s²], ≥ 0, 0 = none
+            (:class:`sim_jackal.delay.CommandDelay`; the Jackal's controller: 20 m/s²).
+        cmd_max_angular_accel_radps2: command acceleration limit on ω [rad/s²], ≥ 0, 0 = none
+            (the Jackal's controller: 25 rad/s²).
 
     Raises:
         SimConfigError: a value is not finite or out of range, or a parameter of the other
@@ -122,6 +131,8 @@ class KinematicParams:
     max_linear_vel_mps: float = 2.0
     max_angular_vel_radps: float = 4.0
     dt_s: float = 0.001
+    cmd_max_linear_accel_mps2: float = 0.0
+    cmd_max_angular_accel_radps2: float = 0.0
 
     def __post_init__(self) -> None:
         flag: object = self.use_wheel_saturation  # typed bool, but callers may pass anything
@@ -138,7 +149,13 @@ class KinematicParams:
             if not math.isfinite(value):
                 msg = f'{item.name} must be finite, got {value!r}'
                 raise SimConfigError(msg)
-        for name in ('delay_s', 'speed_time_constant_s', 'turn_time_constant_s'):
+        for name in (
+            'delay_s',
+            'speed_time_constant_s',
+            'turn_time_constant_s',
+            'cmd_max_linear_accel_mps2',
+            'cmd_max_angular_accel_radps2',
+        ):
             if getattr(self, name) < 0.0:
                 msg = f'{name} must be >= 0, got {getattr(self, name)!r}'
                 raise SimConfigError(msg)
@@ -235,6 +252,8 @@ class KinematicJackal:
         max_linear_vel_mps: forward speed limit [m/s].
         max_angular_vel_radps: yaw rate limit [rad/s].
         dt_s: internal integration step [s].
+        cmd_max_linear_accel_mps2: command acceleration limit on v [m/s²] (0: none).
+        cmd_max_angular_accel_radps2: command acceleration limit on ω [rad/s²] (0: none).
 
     Raises:
         SimConfigError: a parameter is invalid (named in the message), or ``params`` is given
@@ -257,6 +276,8 @@ class KinematicJackal:
         max_linear_vel_mps: float | None = None,
         max_angular_vel_radps: float | None = None,
         dt_s: float | None = None,
+        cmd_max_linear_accel_mps2: float | None = None,
+        cmd_max_angular_accel_radps2: float | None = None,
     ) -> None:
         given: dict[str, float | bool] = {
             key: value
@@ -271,6 +292,8 @@ class KinematicJackal:
                 ('max_linear_vel_mps', max_linear_vel_mps),
                 ('max_angular_vel_radps', max_angular_vel_radps),
                 ('dt_s', dt_s),
+                ('cmd_max_linear_accel_mps2', cmd_max_linear_accel_mps2),
+                ('cmd_max_angular_accel_radps2', cmd_max_angular_accel_radps2),
             )
             if value is not None
         }
@@ -278,7 +301,11 @@ class KinematicJackal:
             msg = f'give either params or keyword parameters, not both (got {sorted(given)})'
             raise SimConfigError(msg)
         self.params = params if params is not None else KinematicParams(**given)  # type: ignore[arg-type]
-        self._delay = CommandDelay(self.params.delay_s)
+        self._delay = CommandDelay(
+            self.params.delay_s,
+            cmd_max_linear_accel_mps2=self.params.cmd_max_linear_accel_mps2,
+            cmd_max_angular_accel_radps2=self.params.cmd_max_angular_accel_radps2,
+        )
         self._t_s = 0.0
         self._x_m = 0.0
         self._y_m = 0.0
@@ -341,7 +368,9 @@ class KinematicJackal:
         if not math.isfinite(duration_s) or duration_s < 0.0:
             msg = f'duration_s must be a finite number >= 0, got {duration_s!r}'
             raise SimConfigError(msg)
-        self._delay.push(self._t_s, float(linear_vel_cmd), float(angular_vel_cmd))
+        self._delay.push(
+            self._t_s, float(linear_vel_cmd), float(angular_vel_cmd), period_s=duration_s
+        )
         t_start = self._t_s
         dt_s = self.params.dt_s
         # Whole internal steps plus a remainder; the boundaries are t_start + k·dt (computed,

@@ -20,6 +20,9 @@ of shape (N, K + 1) instead of K + 1 Python steps:
   and the position advances along the arc, Δx = s sinc(Δθ/2) cos(θ + Δθ/2).
 
 The command FIFO is a ring buffer per candidate (one push per period, for all candidates).
+A command acceleration limit (``cmd_max_linear_accel_mps2``, ``cmd_max_angular_accel_radps2``,
+:class:`sim_jackal.delay.CommandDelay`) is applied at the push with the same formula
+(:func:`sim_jackal.delay.rate_limit`), the period as Δt.
 """
 
 from __future__ import annotations
@@ -143,6 +146,14 @@ class BatchKinematic:
         self._gain = np.concatenate([self.speed_gain, self.turn_gain])
         self._limit = np.concatenate([self.v_max, self.w_max])
         self._neg_limit = -self._limit
+        self._accel = np.concatenate(
+            [
+                _column(params, 'cmd_max_linear_accel_mps2'),
+                _column(params, 'cmd_max_angular_accel_radps2'),
+            ]
+        )
+        self._limited_any = bool(np.any(self._accel > 0.0))
+        self._last_cmd = np.zeros(2 * self.size)  # the previous (rate-limited) command
         self._rows = np.arange(self.size)
         self._t_s = 0.0
         self._x = np.zeros(self.size)
@@ -167,6 +178,7 @@ class BatchKinematic:
         self._y = np.full(self.size, float(y_m))
         self._yaw = np.full(self.size, float(yaw_rad))
         self._vw = np.zeros(2 * self.size)
+        self._last_cmd = np.zeros(2 * self.size)
         self._pushed = 0
         self._head = np.zeros(self.size, dtype=np.int64)
         self._active_cmd = np.zeros(2 * self.size)
@@ -358,6 +370,21 @@ class BatchKinematic:
 
     # ------------------------------------------------------------------ stepping
 
+    def _rate_limit(
+        self, linear_vel_cmd: FloatArray, angular_vel_cmd: FloatArray, period_s: float
+    ) -> tuple[FloatArray, FloatArray]:
+        """The commands after the acceleration limits (:func:`sim_jackal.delay.rate_limit`)."""
+        command = np.concatenate(
+            [np.asarray(linear_vel_cmd, dtype=np.float64), np.asarray(angular_vel_cmd)]
+        )
+        step = self._accel * period_s
+        prev = self._last_cmd
+        limited = np.where(
+            self._accel > 0.0, np.minimum(prev + step, np.maximum(prev - step, command)), command
+        )
+        self._last_cmd = limited
+        return limited[: self.size], limited[self.size :]
+
     def step(
         self, linear_vel_cmd: FloatArray, angular_vel_cmd: FloatArray, duration_s: float
     ) -> BatchState:
@@ -375,6 +402,10 @@ class BatchKinematic:
         t_start = self._t_s
         slot = self._pushed % self._queue_len
         self._ring_r[slot] = t_start + self.delay_s
+        if self._limited_any:
+            linear_vel_cmd, angular_vel_cmd = self._rate_limit(
+                linear_vel_cmd, angular_vel_cmd, duration_s
+            )
         self._ring_cmd[0, slot] = linear_vel_cmd
         self._ring_cmd[1, slot] = angular_vel_cmd
         self._pushed += 1

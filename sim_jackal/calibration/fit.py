@@ -65,6 +65,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     'DYNAMIC_PARAMETERS',
+    'FIXED_FIELDS',
     'KINEMATIC_PARAMETERS',
     'PATH_LENGTH_TOLERANCE',
     'ClosedLoopFit',
@@ -73,6 +74,7 @@ __all__ = [
     'dynamic_start',
     'fit_runs',
     'fit_space',
+    'fixed_values',
     'leave_one_out',
     'residual_vector',
 ]
@@ -339,7 +341,19 @@ def dynamic_start(kinematic: KinematicParams) -> JackalParams:
         JackalParams(),
         cmd_linear_gain=kinematic.speed_gain / _DYNAMIC_SPEED_RATIO,
         delay_s=max(0.0, total_s),
+        cmd_max_linear_accel_mps2=kinematic.cmd_max_linear_accel_mps2,
+        cmd_max_angular_accel_radps2=kinematic.cmd_max_angular_accel_radps2,
     )
+
+
+FIXED_FIELDS = ('cmd_max_linear_accel_mps2', 'cmd_max_angular_accel_radps2')
+"""Fields a fit never frees but takes from its start: the command acceleration limits (the
+robot's documented controller settings, jackal_control/config/control.yaml), 0 = off."""
+
+
+def fixed_values(params: VehicleParams) -> dict[str, float]:
+    """The :data:`FIXED_FIELDS` of ``params`` (both models have them)."""
+    return {name: float(getattr(params, name)) for name in FIXED_FIELDS}
 
 
 def _with_values(base: VehicleParams, names: Sequence[str], vector: FloatArray) -> VehicleParams:
@@ -450,6 +464,10 @@ def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
 
     if model == 'dynamic' and isinstance(start, KinematicParams):
         start = dynamic_start(start)
+    if start is not None:
+        # The start's fixed, documented values (the command acceleration limits) are part of
+        # the model that is fitted, not of the fit's free parameters.
+        base = replace(base, **fixed_values(start))  # type: ignore[arg-type]
     x0 = np.array(
         [getattr(start if start is not None else base, name) for name in names], dtype=float
     )

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import yaml
 
+from sim_jackal.calibration.fit import fixed_values
 from sim_jackal.kinematic import KinematicParams
 
 if TYPE_CHECKING:
@@ -60,6 +61,17 @@ def preset_text(fit: ClosedLoopFit, *, command: str, runs: Sequence[str]) -> str
         header.append(
             f'#   {p.name} = {fitted.value:.4f} ± {fitted.sigma:.4f} {p.unit} '
             f'[{p.lower:g}, {p.upper:g}]: {p.meaning}'
+        )
+    limits = fixed_values(fit.params)
+    if any(limits.values()):
+        header.append(
+            '# Fixed, documented values (not fitted; from the start of the fit): the Jackal base '
+            "controller's command acceleration limits,"
+        )
+        header.append('#   ' + ', '.join(f'{name} = {value:g}' for name, value in limits.items()))
+        header.append(
+            '#   (jackal/jackal jackal_control/config/control.yaml, jackal_velocity_controller: '
+            'linear.x and angular.z max_acceleration)'
         )
     header.append('# Residuals (RMS of e_sim(s) − e_real(s); path length sim/real − 1):')
     for name, res in fit.residuals().items():

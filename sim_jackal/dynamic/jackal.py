@@ -150,7 +150,11 @@ class DynamicJackal:
         self.data = self.model.createData()
         self.contact = GroundContact(params, terrain=self.terrain)
         self.pid = WheelPid(params)
-        self.delay = CommandDelay(params.delay_s)
+        self.delay = CommandDelay(
+            params.delay_s,
+            cmd_max_linear_accel_mps2=params.cmd_max_linear_accel_mps2,
+            cmd_max_angular_accel_radps2=params.cmd_max_angular_accel_radps2,
+        )
         self.wheel_torques_nm = [0.0, 0.0, 0.0, 0.0]
         self._q: FloatArray = np.asarray(pin.neutral(self.model), dtype=np.float64)
         self._v: FloatArray = np.zeros(self.model.nv)
@@ -277,7 +281,9 @@ class DynamicJackal:
             msg = f'step: duration_s must be >= 0, got {duration_s!r}'
             raise SimConfigError(msg)
         t_start = self._t_s
-        self.delay.push(t_start, float(linear_vel_cmd), float(angular_vel_cmd))
+        self.delay.push(
+            t_start, float(linear_vel_cmd), float(angular_vel_cmd), period_s=duration_s
+        )
         if duration_s == 0.0:
             return self.state
         p = self.params

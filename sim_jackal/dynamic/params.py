@@ -79,6 +79,11 @@ class JackalParams:
         cmd_angular_gain_m: factor c on ω in the same mapping [m/rad].
         delay_s: transport delay between a command and the wheels [s].
         dt_s: fixed integration step [s], at most :func:`max_stable_dt_s`.
+        cmd_max_linear_accel_mps2: command acceleration limit on v [m/s²], ≥ 0, 0 = none
+            (:class:`sim_jackal.delay.CommandDelay`; the Jackal's base controller,
+            jackal_control/config/control.yaml: 20 m/s²).
+        cmd_max_angular_accel_radps2: command acceleration limit on ω [rad/s²], ≥ 0, 0 = none
+            (the same file: 25 rad/s²).
     """
 
     chassis_mass_kg: float = 16.523
@@ -114,6 +119,8 @@ class JackalParams:
     cmd_angular_gain_m: float = 0.275
     delay_s: float = 0.075
     dt_s: float = 0.0005
+    cmd_max_linear_accel_mps2: float = 0.0
+    cmd_max_angular_accel_radps2: float = 0.0
 
     def __post_init__(self) -> None:
         _validate(self)
@@ -154,6 +161,8 @@ _RANGES: dict[str, tuple[float, float]] = {
     'cmd_linear_gain': (1e-3, 2.0),
     'cmd_angular_gain_m': (0.0, 2.0),
     'delay_s': (0.0, 10.0),
+    'cmd_max_linear_accel_mps2': (0.0, 1e6),
+    'cmd_max_angular_accel_radps2': (0.0, 1e6),
 }
 
 
@@ -298,8 +307,12 @@ def _convert(path: Path, name: str, raw: object) -> object:
     return _to_float(path, name, raw)
 
 
+_OPTIONAL = frozenset({'cmd_max_linear_accel_mps2', 'cmd_max_angular_accel_radps2'})
+"""Fields a file may leave out (their default, 0, is off): the command acceleration limits."""
+
+
 def params_from_mapping(data: Mapping[str, object], *, source: Path) -> JackalParams:
-    """Build :class:`JackalParams` from a mapping with exactly one entry per field.
+    """Build :class:`JackalParams` from a mapping with one entry per field (but :data:`_OPTIONAL`).
 
     Args:
         data: field name → value (numbers, lists of numbers), as read from YAML.
@@ -317,11 +330,11 @@ def params_from_mapping(data: Mapping[str, object], *, source: Path) -> JackalPa
     if unknown:
         msg = f'{source}: unknown field {unknown[0]!r} (known: {", ".join(names)})'
         raise SimConfigError(msg)
-    missing = [name for name in names if name not in data]
+    missing = [name for name in names if name not in data and name not in _OPTIONAL]
     if missing:
         msg = f'{source}: missing field {missing[0]!r}'
         raise SimConfigError(msg)
-    values = {name: _convert(source, name, data[name]) for name in names}
+    values = {name: _convert(source, name, data[name]) for name in names if name in data}
     try:
         return JackalParams(**values)  # type: ignore[arg-type]
     except SimConfigError as err:

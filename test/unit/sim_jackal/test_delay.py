@@ -98,3 +98,57 @@ def test_non_finite_time_raises() -> None:
     delay = CommandDelay(0.075)
     with pytest.raises(SimConfigError, match='not finite'):
         delay.push(math.nan, 1.0, 0.0)
+
+
+# The Jackal base controller's command acceleration limits (jackal_control/config/control.yaml).
+@pytest.mark.parametrize(
+    'name', ['delay_s', 'cmd_max_linear_accel_mps2', 'cmd_max_angular_accel_radps2']
+)
+@pytest.mark.parametrize('value', [-1.0, math.nan, math.inf])
+def test_invalid_acceleration_limit_raises_naming_the_field(name: str, value: float) -> None:
+    values = {'delay_s': 0.0, name: value}
+    with pytest.raises(SimConfigError, match=name):
+        CommandDelay(
+            values['delay_s'],
+            cmd_max_linear_accel_mps2=values.get('cmd_max_linear_accel_mps2', 0.0),
+            cmd_max_angular_accel_radps2=values.get('cmd_max_angular_accel_radps2', 0.0),
+        )
+
+
+def test_a_step_in_omega_becomes_a_ramp_of_the_angular_limit() -> None:
+    delay = CommandDelay(0.0, cmd_max_angular_accel_radps2=25.0)
+    released = []
+    for k in range(6):
+        delay.push(0.02 * k, 0.0, 2.0, period_s=0.02)
+        released.append(delay.active(0.02 * k)[1])
+    # 25 rad/s² × 20 ms = 0.5 rad/s per command period, up to the commanded 2 rad/s.
+    assert released == pytest.approx([0.5, 1.0, 1.5, 2.0, 2.0, 2.0], abs=1e-12)
+    delay.push(0.12, 0.0, -2.0, period_s=0.02)  # and down again at the same slope
+    assert delay.active(0.12)[1] == pytest.approx(1.5, abs=1e-12)
+
+
+def test_the_linear_limit_ramps_v_and_leaves_omega_alone() -> None:
+    delay = CommandDelay(0.05, cmd_max_linear_accel_mps2=20.0)
+    for k in range(3):
+        delay.push(0.01 * k, 2.0, 3.0, period_s=0.01)
+    assert delay.active(0.05) == pytest.approx((0.2, 3.0))
+    assert delay.active(0.07) == pytest.approx((0.6, 3.0))
+
+
+def test_without_a_period_the_limit_uses_the_time_since_the_previous_command() -> None:
+    delay = CommandDelay(0.0, cmd_max_angular_accel_radps2=25.0)
+    delay.push(0.0, 0.0, 4.0)  # the first command: no previous one, passes
+    delay.push(0.04, 0.0, 0.0)  # 40 ms later: at most 1 rad/s less
+    assert delay.active(0.04)[1] == pytest.approx(3.0)
+
+
+def test_limits_off_pass_commands_bit_for_bit_and_reset_forgets_the_ramp() -> None:
+    off = CommandDelay(0.0)
+    off.push(0.0, 1.234567, -3.9, period_s=0.02)
+    assert off.active(0.0) == (1.234567, -3.9)
+    on = CommandDelay(0.0, cmd_max_angular_accel_radps2=25.0)
+    on.push(0.0, 0.0, 0.3, period_s=0.02)  # within the limit: exactly the command
+    assert on.active(0.0) == (0.0, 0.3)
+    on.reset()
+    on.push(0.0, 0.0, 2.0, period_s=0.02)
+    assert on.active(0.0)[1] == pytest.approx(0.5)  # the ramp restarts from rest

@@ -424,3 +424,52 @@ def test_from_mapping_bad_flag_or_mode_names_file_and_key(
 ) -> None:
     with pytest.raises(SimConfigError, match=match):
         KinematicParams.from_mapping(data, source='k.yaml')
+
+
+@pytest.mark.parametrize('use_wheel_saturation', [False, True])
+def test_command_acceleration_limit_turns_an_omega_step_into_a_ramp(
+    *, use_wheel_saturation: bool
+) -> None:
+    # No lag and no delay: the yaw rate is the (rate-limited) command, 25 rad/s² as the
+    # Jackal's controller (jackal_control/config/control.yaml); in the wheel mode the default
+    # half track is the mapping's c, so ω* = ω_c below the rim limit.
+    sim = KinematicJackal(
+        use_wheel_saturation=use_wheel_saturation,
+        delay_s=0.0,
+        turn_time_constant_s=0.0,
+        cmd_max_angular_accel_radps2=25.0,
+    )
+    sim.reset(x_m=0.0, y_m=0.0, yaw_rad=0.0)
+    rates = [sim.step(0.0, 0.8, 0.01).omega_radps for _ in range(5)]
+    assert rates == pytest.approx([0.25, 0.5, 0.75, 0.8, 0.8], abs=1e-12)
+
+
+def test_command_acceleration_limits_off_give_the_same_trajectory() -> None:
+    rng = np.random.default_rng(3)
+    plain = KinematicJackal(use_wheel_saturation=False, speed_gain=0.8)
+    zero = KinematicJackal(
+        use_wheel_saturation=False,
+        speed_gain=0.8,
+        cmd_max_linear_accel_mps2=0.0,
+        cmd_max_angular_accel_radps2=0.0,
+    )
+    limited = KinematicJackal(
+        use_wheel_saturation=False, speed_gain=0.8, cmd_max_angular_accel_radps2=25.0
+    )
+    states = []
+    for sim in (plain, zero, limited):
+        sim.reset(x_m=0.0, y_m=0.0, yaw_rad=0.0)
+    for _ in range(100):
+        v, w = rng.uniform(0.0, 2.0), rng.uniform(-4.0, 4.0)
+        states = [sim.step(v, w, 0.02) for sim in (plain, zero, limited)]
+    assert states[0] == states[1]
+    assert states[2].yaw_rad != pytest.approx(states[0].yaw_rad, abs=1e-3)
+
+
+@pytest.mark.parametrize('name', ['cmd_max_linear_accel_mps2', 'cmd_max_angular_accel_radps2'])
+@pytest.mark.parametrize('value', [-0.1, math.nan, math.inf])
+def test_invalid_command_acceleration_limit_is_refused(name: str, value: float) -> None:
+    with pytest.raises(SimConfigError, match=name):
+        KinematicParams(**{name: value})  # type: ignore[arg-type]
+    with pytest.raises(SimConfigError, match=f'cfg.yaml: {name}'):
+        KinematicParams.from_mapping({name: value}, source='cfg.yaml')

@@ -31,6 +31,21 @@ PLANTS = (
     KinematicParams(use_wheel_saturation=False, delay_s=0.0, speed_time_constant_s=0.0),
 )
 
+# The Jackal base controller's command acceleration limits (jackal_control/config/control.yaml).
+LIMITED_PLANTS = (
+    KinematicParams(
+        use_wheel_saturation=False,
+        speed_gain=0.76,
+        delay_s=0.03,
+        turn_time_constant_s=0.1,
+        cmd_max_linear_accel_mps2=20.0,
+        cmd_max_angular_accel_radps2=25.0,
+    ),
+    KinematicParams(cmd_max_angular_accel_radps2=10.0),  # wheel mode, ω limited only
+    KinematicParams(use_wheel_saturation=False, delay_s=0.0123, cmd_max_linear_accel_mps2=5.0),
+    PLANTS[0],  # a limited batch may hold unlimited candidates
+)
+
 
 def _fuzzy_candidates() -> list[tuple[FuzzySystem, float]]:
     space = FisVector(load_shipped_controller(), tune_far_point=True)
@@ -45,6 +60,17 @@ def _fuzzy_candidates() -> list[tuple[FuzzySystem, float]]:
 @pytest.mark.parametrize('course_name', ['line_offset_1m', 'step_3m', 'course1_figure8', 'rand'])
 @pytest.mark.parametrize('law', ['hrbr_fuzzy', 'pure_pursuit'])
 def test_batch_equals_one_by_one_runs(law: str, course_name: str) -> None:
+    _check_batch_equals_one_by_one_runs(law, course_name, PLANTS)
+
+
+@pytest.mark.parametrize('law', ['hrbr_fuzzy', 'pure_pursuit'])
+def test_batch_equals_one_by_one_runs_with_command_acceleration_limits(law: str) -> None:
+    _check_batch_equals_one_by_one_runs(law, 'step_3m', LIMITED_PLANTS)
+
+
+def _check_batch_equals_one_by_one_runs(
+    law: str, course_name: str, plant_set: tuple[KinematicParams, ...]
+) -> None:
     course = random_course(3, legs=3) if course_name == 'rand' else load_course(course_name)
     systems: list[FuzzySystem] = []
     if law == 'hrbr_fuzzy':
@@ -55,7 +81,7 @@ def test_batch_equals_one_by_one_runs(law: str, course_name: str) -> None:
     else:
         ks = [0.95, 0.9, 0.95, 0.8]
         lookaheads = [0.5, 0.3, 1.2, 2.5]
-    plants = [PLANTS[i % len(PLANTS)] for i in range(len(ks))]
+    plants = [plant_set[i % len(plant_set)] for i in range(len(ks))]
     batch = run_batch(
         course,
         law=law,
@@ -100,7 +126,11 @@ def test_batch_equals_one_by_one_runs(law: str, course_name: str) -> None:
 
 def test_batch_kinematic_follows_the_one_by_one_model_under_random_commands() -> None:
     rng = np.random.default_rng(1)
-    plants = [*PLANTS, KinematicParams(delay_s=0.0123, turn_time_constant_s=0.0)]
+    plants = [
+        *PLANTS,
+        KinematicParams(delay_s=0.0123, turn_time_constant_s=0.0),
+        *LIMITED_PLANTS[:3],
+    ]
     batch = BatchKinematic(plants)
     batch.reset(x_m=1.0, y_m=-2.0, yaw_rad=3.0)
     singles = [KinematicJackal(params=p) for p in plants]

@@ -96,6 +96,9 @@ def test_one_ms_step_is_accepted() -> None:
         ('rim_points', 2),
         ('delay_s', -0.1),
         ('wheel_torque_limit_nm', math.nan),
+        ('cmd_max_linear_accel_mps2', -20.0),
+        ('cmd_max_angular_accel_radps2', math.inf),
+        ('cmd_max_angular_accel_radps2', math.nan),
     ],
 )
 def test_bad_scalar_is_refused(field: str, value: float) -> None:
@@ -176,3 +179,16 @@ def test_unreadable_and_malformed_files(tmp_path: Path) -> None:
     listed.write_text('- 1\n- 2\n', encoding='utf-8')
     with pytest.raises(SimConfigError, match='must be a mapping'):
         load_jackal_params(listed)
+
+
+def test_command_acceleration_limits_are_optional_in_a_file(tmp_path: Path) -> None:
+    data = _shipped()
+    assert 'cmd_max_angular_accel_radps2' not in data  # off in the shipped model
+    assert load_jackal_params(_write(tmp_path, data)).cmd_max_angular_accel_radps2 == 0.0
+    data['cmd_max_linear_accel_mps2'] = 20.0
+    data['cmd_max_angular_accel_radps2'] = 25.0
+    loaded = load_jackal_params(_write(tmp_path, data))
+    assert (loaded.cmd_max_linear_accel_mps2, loaded.cmd_max_angular_accel_radps2) == (20.0, 25.0)
+    data['cmd_max_angular_accel_radps2'] = -1.0
+    with pytest.raises(SimConfigError, match=r'jackal\.yaml: cmd_max_angular_accel_radps2'):
+        load_jackal_params(_write(tmp_path, data))

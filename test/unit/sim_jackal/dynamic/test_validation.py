@@ -276,3 +276,23 @@ def test_options_reach_the_parameters() -> None:
     assert sim.contact.rim_points == 64
     with pytest.raises(ValueError, match='dt_s'):
         DynamicJackal(dt_s=0.01)
+
+
+def test_command_acceleration_limit_ramps_the_command_reaching_the_wheels() -> None:
+    # The Jackal controller's 25 rad/s² (jackal_control/config/control.yaml): at 50 Hz an
+    # ω step of 2 rad/s reaches the wheels as 0.5, 1.0, 1.5, 2.0 rad/s, after the delay.
+    params = JackalParams(cmd_max_angular_accel_radps2=25.0, cmd_max_linear_accel_mps2=20.0)
+    sim = DynamicJackal(params, rim_points=8, dt_s=1e-3)
+    commands = []
+    for _ in range(8):
+        sim.step(1.0, 2.0, 0.02)
+        commands.append(sim.delay.active(sim.time_s))
+    steps = 3  # the first command (t = 0) acts from 75 ms: at the end of the 4th step, 80 ms
+    assert commands[steps - 1] == (0.0, 0.0)
+    assert [w for _, w in commands[steps:]] == pytest.approx([0.5, 1.0, 1.5, 2.0, 2.0], abs=1e-9)
+    assert [v for v, _ in commands[steps:]] == pytest.approx([0.4, 0.8, 1.0, 1.0, 1.0], abs=1e-9)
+    plain = DynamicJackal(JackalParams(), rim_points=8, dt_s=1e-3)
+    for _ in range(8):
+        plain.step(1.0, 2.0, 0.02)
+    assert plain.delay.active(plain.time_s) == (1.0, 2.0)  # off: the command itself
+    assert sim.state != plain.state
