@@ -7,6 +7,7 @@ pass silently.
 
 from __future__ import annotations
 
+from dataclasses import replace
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -15,7 +16,8 @@ import pytest
 import yaml
 
 from hrbr_fuzzy_nav.cli import main
-from sim_jackal.calibration.fit import fit_runs
+from sim_jackal.calibration.fit import dynamic_start, fit_runs
+from sim_jackal.calibration.presets import preset_text
 from sim_jackal.calibration.runs import load_runs
 from sim_jackal.calibration.validate import compare_run
 from sim_jackal.dynamic.params import load_jackal_params
@@ -143,3 +145,39 @@ def test_closed_loop_checks_the_vehicle_config_before_starting(
     assert str(bad) in err[0]
     assert 'delay_s' in err[0]
     assert not (tmp_path / 'out').exists()
+
+
+def test_a_fit_keeps_the_command_acceleration_limits_of_its_start(
+    real_runs: tuple[RealRun, ...],
+) -> None:
+    """The command acceleration limits are fixed, documented values, not fitted.
+
+    A fit takes them from its start (a dynamic fit also from a kinematic start), and the preset
+    file states them in its header (jackal_control/config/control.yaml).
+    """
+    preset = make_vehicle('kinematic', config_path=KINEMATIC_PRESET)
+    assert isinstance(preset, KinematicJackal)
+    limited = replace(
+        preset.params, cmd_max_linear_accel_mps2=20.0, cmd_max_angular_accel_radps2=25.0
+    )
+    start = dynamic_start(limited)
+    assert (start.cmd_max_linear_accel_mps2, start.cmd_max_angular_accel_radps2) == (20.0, 25.0)
+    fit = fit_runs(
+        real_runs[:1], model='kinematic', start=limited, global_stage=False, max_evaluations=1
+    )
+    assert isinstance(fit.params, type(limited))
+    assert fit.params.cmd_max_angular_accel_radps2 == 25.0
+    assert fit.params.cmd_max_linear_accel_mps2 == 20.0
+    assert 'cmd_max_angular_accel_radps2' not in [v.parameter.name for v in fit.values]
+    text = preset_text(fit, command='hrbr-nav sim calibrate ...', runs=['pp_C'])
+    assert '# Fixed, documented values' in text
+    assert 'cmd_max_linear_accel_mps2 = 20, cmd_max_angular_accel_radps2 = 25' in text
+    assert 'jackal_control/config/control.yaml' in text
+    unlimited = fit_runs(
+        real_runs[:1],
+        model='kinematic',
+        start=preset.params,
+        global_stage=False,
+        max_evaluations=1,
+    )
+    assert '# Fixed, documented values' not in preset_text(unlimited, command='c', runs=['pp_C'])
