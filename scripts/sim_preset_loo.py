@@ -1,0 +1,89 @@
+"""Course-C ratios and leave-one-run-out of a preset file (the protocol of ``sim report``).
+
+Not part of the package: for a candidate preset that is not (yet) shipped, e.g. one refitted
+with the Jackal's command acceleration limits fixed (docs/sim_to_real.md, "Is a missing
+physical parameter the cause?"). It prints, as JSON lines,
+
+1. the preset's cost ½‖r‖² and predicted / real RMSE of both runs (no fit);
+2. ``hrbr-nav sim report``'s leave-one-run-out from the preset: refitted on one run (no
+   global stage; 20 evaluations for the kinematic model, 4 for the dynamic one; the preset's
+   fixed values, such as the command acceleration limits, kept), predicting the other.
+
+Example: ``.venv/bin/python scripts/sim_preset_loo.py --model dynamic config/jackal_real.yaml``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from sim_jackal.calibration import fit
+from sim_jackal.calibration.runs import load_runs
+from sim_jackal.calibration.validate import VehicleParams, compare_run
+from sim_jackal.dynamic.params import load_jackal_params
+from sim_jackal.kinematic import KinematicJackal
+from sim_jackal.vehicles import make_vehicle
+
+RUNS = 'config/real_runs_course_c.yaml'
+BUDGET = {'kinematic': 20, 'dynamic': 4}
+
+
+def main() -> None:
+    """Score a preset on course C and run its leave-one-run-out."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--model', choices=sorted(BUDGET), required=True)
+    parser.add_argument('preset', type=Path)
+    args = parser.parse_args()
+    runs = load_runs(RUNS)
+    if args.model == 'dynamic':
+        params: VehicleParams = load_jackal_params(args.preset)
+    else:
+        vehicle = make_vehicle('kinematic', config_path=args.preset)
+        assert isinstance(vehicle, KinematicJackal)  # noqa: S101 - make_vehicle's contract
+        params = vehicle.params
+    comparisons = [compare_run(run, params, label=args.model) for run in runs]
+    r = fit.residual_vector(comparisons)
+    print(
+        json.dumps(
+            {
+                'preset': str(args.preset),
+                'fixed': fit.fixed_values(params),
+                'cost': round(0.5 * float(r @ r), 1),
+                'rmse_ratio': {
+                    c.run.name: round(c.simulated.score.rmse_m / c.run.score.rmse_m, 4)
+                    for c in comparisons
+                },
+            }
+        ),
+        flush=True,
+    )
+    for k, held_out in enumerate(runs):
+        rest = [run for j, run in enumerate(runs) if j != k]
+        result = fit.fit_runs(
+            rest,
+            model=args.model,
+            start=params,
+            global_stage=False,
+            max_evaluations=BUDGET[args.model],
+        )
+        predicted = compare_run(held_out, result.params, label=args.model).metrics()
+        print(
+            json.dumps(
+                {
+                    'fitted_on': [run.name for run in rest],
+                    'predicts': held_out.name,
+                    'rmse_ratio': round(float(predicted['rmse_ratio']), 4),
+                    'cct_ratio': round(float(predicted['cct_ratio']), 5),
+                    'fitted': {
+                        v.parameter.name: [round(v.value, 5), round(v.sigma, 5)]
+                        for v in result.values
+                    },
+                }
+            ),
+            flush=True,
+        )
+
+
+if __name__ == '__main__':
+    main()
