@@ -77,6 +77,8 @@ FILES: dict[str, str | bytes] = {
     'kin_neg.yaml': 'delay_s: -1\n',
     'kin_nan.yaml': 'delay_s: .nan\n',
     'kin_unknown.yaml': 'bogus: 1\n',
+    'kin_accel_neg.yaml': 'cmd_max_angular_accel_radps2: -25\n',
+    'kin_accel_inf.yaml': 'cmd_max_linear_accel_mps2: .inf\n',
     'hier_bad.yaml': 'inputs: 3\n',
     'afile': 'a plain file\n',
     'notempty/keep.txt': 'keep\n',
@@ -211,6 +213,16 @@ CASES: tuple[Case, ...] = (
     case('delay_s: -1', 'run --course ok.yaml --vehicle-config kin_neg.yaml', 'delay_s'),
     case('delay_s: NaN', 'run --course ok.yaml --vehicle-config kin_nan.yaml', 'delay_s'),
     case('unknown key', 'run --course ok.yaml --vehicle-config kin_unknown.yaml', 'bogus'),
+    case(
+        'command acceleration limit < 0',
+        'run --course ok.yaml --vehicle-config kin_accel_neg.yaml',
+        'cmd_max_angular_accel_radps2',
+    ),
+    case(
+        'command acceleration limit inf',
+        'run --course ok.yaml --vehicle-config kin_accel_inf.yaml',
+        'cmd_max_linear_accel_mps2',
+    ),
     case(
         'dynamic: random config',
         'run --course ok.yaml --model dynamic --vehicle-config random.yaml',
