@@ -10,6 +10,18 @@ physical parameter the cause?"). It prints, as JSON lines,
    fixed values, such as the command acceleration limits, kept), predicting the other.
 
 Example: ``.venv/bin/python scripts/sim_preset_loo.py --model dynamic config/jackal_real.yaml``.
+
+The command-limit rows of docs/sim_to_real.md: a kinematic start ``start.yaml`` holding the
+kinematic fit's own start (``fit_space``) plus the limits::
+
+    kinematic: {use_wheel_saturation: false, delay_s: 0.075, speed_time_constant_s: 0.1,
+                turn_time_constant_s: 0.1, speed_gain: 0.9,
+                cmd_max_linear_accel_mps2: 20.0, cmd_max_angular_accel_radps2: 25.0}
+
+then ``hrbr-nav sim calibrate --from-runs config/real_runs_course_c.yaml --model kinematic
+-o kin.yaml --initial start.yaml``, ``... --model dynamic --max-evaluations 10 -o dyn.yaml
+--initial kin.yaml`` (or ``--initial`` config/jackal_real.yaml with the two limits added), and
+this script on each output.
 """
 
 from __future__ import annotations

@@ -347,6 +347,90 @@ def _parameter_investigation() -> list[str]:
         'the robot, whatever its wheel loop, friction or limits. Numbers from '
         '`scripts/sim_dynamic_candidates.py` (`--free NAME`, `--screen NAME=VALUE`), not '
         'recomputed by this report.',
+        '',
+        *_command_limit_investigation(),
+    ]
+
+
+def _command_limit_investigation() -> list[str]:
+    """What the Jackal's own command acceleration limits do to both fits (measured once)."""
+    rows = (
+        ('kinematic preset (no limits)', '—', '269.6', '0.96', '0.91', '0.93', '0.87'),
+        ('kinematic preset + limits, no refit', '—', '290.7', '0.96', '0.90', '0.95', '0.75'),
+        (
+            'kinematic refitted with the limits',
+            'speed_gain 0.7642 ± 0.0107; delay_s 0.0308 ± 0.0157; '
+            'turn_time_constant_s 0.0968 ± 0.0192',
+            '289.1',
+            '0.95',
+            '0.90',
+            '0.95',
+            '0.73',
+        ),
+        ('dynamic preset (no limits)', '—', '263.3', '0.83', '0.74', '0.80', '0.86'),
+        ('dynamic preset + ω limit only, no refit', '—', '263.2', '0.83', '0.74', '', ''),
+        ('dynamic preset + v limit only, no refit', '—', '334.9', '0.82', '0.66', '', ''),
+        ('dynamic preset + limits, no refit', '—', '333.9', '0.82', '0.66', '', ''),
+        (
+            "dynamic refitted with the limits (the preset's command, from the kinematic refit)",
+            'cmd_linear_gain 0.7838 ± 0.0143; delay_s 0.0140 ± 0.0104; '
+            'cmd_angular_gain_m 0.3737 ± 0.0114',
+            '350.4',
+            '0.78',
+            '0.65',
+            '0.76',
+            '0.82',
+        ),
+        (
+            'dynamic refitted with the limits, from the preset',
+            'cmd_linear_gain 0.7079 ± 0.0148; delay_s 0.0459 ± 0.0077; '
+            'cmd_angular_gain_m 0.3240 ± 0.0088',
+            '319.8',
+            '0.83',
+            '0.65',
+            '0.82',
+            '0.81',
+        ),
+    )
+    table = [
+        '| model, command limits 20 m/s² and 25 rad/s² | fitted ± 1σ | ½‖r‖² | pp_C | fzy_C '
+        '| fzy_C → pp_C | pp_C → fzy_C |',
+        '|---|---|---|---|---|---|---|',
+    ]
+    for name, value, cost, *ratios in rows:
+        cells = ' | '.join(f'×{r}' if r else '—' for r in ratios)
+        table.append(f'| {name} | {value} | {cost} | {cells} |')
+    return [
+        "The Jackal's own command acceleration limits were tried last, as fixed, documented "
+        'values, not fitted: the stock base controller (`jackal_velocity_controller`, a '
+        'ros_control `diff_drive_controller`, jackal/jackal `jackal_control/config/control.yaml`)'
+        ' clamps the change of the commanded v to 20 m/s² and of ω to 25 rad/s² per control '
+        'update, i.e. 0.4 m/s and 0.5 rad/s per 20 ms command period. The simulator has them as '
+        '`cmd_max_linear_accel_mps2` and `cmd_max_angular_accel_radps2` (off, 0, in every '
+        'shipped config). Both presets with the limits added (no refit), then refitted with '
+        "them fixed (kinematic: the fit's own start plus the limits; dynamic: as the preset, "
+        'from that kinematic fit, and once from the preset plus the limits), and '
+        'leave-one-run-out from each (the protocol above):',
+        '',
+        *table,
+        '',
+        'Not adopted: the limits move the dynamic fuzzy prediction away from the robot (×0.65–'
+        '×0.66 instead of ×0.74) at a higher cost (320–350 instead of 263) with no better '
+        "transfer (×0.76–×0.82 / ×0.81–×0.82 instead of ×0.80 / ×0.86), and the kinematic one's "
+        'transfer from pure pursuit to the fuzzy run drops from ×0.87 to ×0.73. The ω limit '
+        'never binds on the '
+        'fuzzy law: on course C its command changes by at most 0.26 rad/s per period (13 '
+        'rad/s², the kinematic preset; pure pursuit jumps by up to 2.4 rad/s twice, at waypoint '
+        'switches), so the sharper fuzzy ω is not a rate the controller would cut, and the ω '
+        'limit alone leaves the dynamic fit as it was (263.2). The v limit acts only at the '
+        'launch from rest, ramping 0 → 2 m/s over 0.1 s instead of the step that kicks the '
+        "dynamic model's torque-limited start (pure pursuit's e(s) at 0.5 m: 0.028 → 0.016 m): "
+        'it changes e(s) up to the first corners only (the fuzzy cost of the first 21 m: '
+        '60 → 123, the same from there on), and there the real runs agree better with the step. '
+        'Numbers from '
+        '`scripts/sim_dynamic_candidates.py --screen NAME=VALUE`, `hrbr-nav sim calibrate '
+        '--from-runs` with `--initial` a config carrying the limits, and '
+        '`scripts/sim_preset_loo.py --model M FILE`, not recomputed by this report.',
     ]
 
 
@@ -472,7 +556,10 @@ def _page(
         'the RMSE or the error envelope instead does not carry better to the other law, and '
         'neither does a fourth free parameter of the dynamic model (friction, a wheel PID '
         'gain, the torque limit): the one that meets 20 % on course C, the PID integral '
-        'gain, is a worse optimum and transfers worse (next sections).',
+        "gain, is a worse optimum and transfers worse; nor do the Jackal controller's own "
+        'command acceleration limits (20 m/s², 25 rad/s², fixed as documented): the ω limit '
+        'never binds on the fuzzy law and the v limit only softens the launch, both fits get '
+        'worse (next sections).',
         '',
         '## Leave one run out',
         '',
