@@ -272,6 +272,168 @@ def _objective_investigation() -> list[str]:
     ]
 
 
+def _parameter_investigation() -> list[str]:
+    """What a fourth free physical parameter does to the dynamic fit (measured once)."""
+    rows = (
+        ('none (the preset: g, delay, c)', '—', '263.3', '0.83', '0.74', '0.80', '0.86'),
+        (
+            '`ground_friction_mu` [0.4, 1.2]',
+            '0.924 ± 0.053',
+            '258.7',
+            '0.83',
+            '0.74',
+            '0.83',
+            '0.82',
+        ),
+        (
+            '`pid_kp_nm_per_mps` [0.5, 20] N s',
+            '8.6 ± 6.2',
+            '268.0',
+            '0.80',
+            '0.73',
+            '0.77',
+            '0.87',
+        ),
+        ('`pid_ki_nm_per_m` [50, 1000] N', '101 ± 17', '291.1', '0.80', '0.87', '0.77', '0.67'),
+        (
+            '`wheel_torque_limit_nm` [2, 15] N m',
+            '3.64 ± 0.35',
+            '265.8',
+            '0.83',
+            '0.69',
+            '0.77',
+            '0.86',
+        ),
+    )
+    table = [
+        '| 4th free parameter [bounds] | fitted ± 1σ | ½‖r‖² | pp_C | fzy_C '
+        '| fzy_C → pp_C | pp_C → fzy_C |',
+        '|---|---|---|---|---|---|---|',
+    ]
+    for name, value, cost, *ratios in rows:
+        cells = ' | '.join(f'×{r}' for r in ratios)
+        table.append(f'| {name} | {value} | {cost} | {cells} |')
+    return [
+        '## Is a missing physical parameter the cause?',
+        '',
+        'The dynamic fit frees the command mapping and the delay; its yaw response otherwise '
+        'comes from the wheel PID loop (Kp 4 N s, Ki 500 N, torque limit 7 N m), the ground '
+        'friction (μ 0.85, skid) and the inertia. Each candidate the issue names was added as '
+        'a fourth free parameter within physical bounds, and the preset fit repeated as '
+        'shipped (from the kinematic preset, 10 evaluations, the shipped objective); then '
+        'leave-one-run-out from that fit (the protocol above). Predicted RMSE ÷ the '
+        "robot's on course C (both runs fitted), and fitted on one run → predicting the other:",
+        '',
+        *table,
+        '',
+        'None is shipped. μ leaves the optimum where it was (×0.83 / ×0.74); Kp and the torque '
+        'limit move the fuzzy prediction the wrong way (×0.73, ×0.69), Kp barely determined '
+        '(8.6 ± 6.2 N s; 1.5 fitted on the fuzzy run alone, 2.5 on pure pursuit), and none of '
+        'the three transfers better both ways. Only the integral gain meets 20 % on course C, '
+        "and only in a local minimum whose cost is 11 % above the preset's: it trades the delay"
+        ' (8 ± 11 ms instead of 42 ms) for an integral gain five times smaller, and fitted on '
+        "one law it predicts the other at ×0.77 / ×0.67, worse than the preset's ×0.80 / ×0.86 "
+        'both ways: a parameter that fits course C, not the robot. Fixed values on the preset '
+        '(no refit) show why: most move the two runs in opposite directions, and those that '
+        'raise both (a delay of 65 ms instead of 42, Ki 250 N) raise the cost (299, 281), i.e. '
+        "move the corners away from the robot's. μ 0.6 / 1.1 / 1.3 gives pure pursuit ×0.85 / "
+        '×0.83 / ×0.91 and fuzzy ×0.62 / ×0.83 / ×0.68; a torque limit of 2.5 / 12 N m ×0.96 / '
+        '×0.82 and ×0.54 / ×0.68; a wheel speed limit of 1.7 m/s (2.2) ×0.99 and ×0.56; Kp 1 / '
+        '8 N s ×0.84 / ×0.82 and ×0.71 / ×0.77; the whole wheel loop softer or stiffer (Kp and '
+        'Ki × 0.5 / × 2) ×0.84 / ×0.82 and ×0.71 / ×0.77 (cost 280 / 268); the 65 ms delay '
+        '×0.87 and ×0.77, Ki 250 N ×0.84 and ×0.80. Fitted to the fuzzy run alone the three-'
+        'parameter model reaches ×0.78 of its RMSE (pure pursuit alone: ×1.00): the fuzzy '
+        'corner overshoots, 0.09–0.13 m, are not a shape the dynamic model makes in phase with '
+        'the robot, whatever its wheel loop, friction or limits. Numbers from '
+        '`scripts/sim_dynamic_candidates.py` (`--free NAME`, `--screen NAME=VALUE`), not '
+        'recomputed by this report.',
+        '',
+        *_command_limit_investigation(),
+    ]
+
+
+def _command_limit_investigation() -> list[str]:
+    """What the Jackal's own command acceleration limits do to both fits (measured once)."""
+    rows = (
+        ('kinematic preset (no limits)', '—', '269.6', '0.96', '0.91', '0.93', '0.87'),
+        ('kinematic preset + limits, no refit', '—', '290.7', '0.96', '0.90', '0.95', '0.75'),
+        (
+            'kinematic refitted with the limits',
+            'speed_gain 0.7642 ± 0.0107; delay_s 0.0308 ± 0.0157; '
+            'turn_time_constant_s 0.0968 ± 0.0192',
+            '289.1',
+            '0.95',
+            '0.90',
+            '0.95',
+            '0.73',
+        ),
+        ('dynamic preset (no limits)', '—', '263.3', '0.83', '0.74', '0.80', '0.86'),
+        ('dynamic preset + ω limit only, no refit', '—', '263.2', '0.83', '0.74', '', ''),
+        ('dynamic preset + v limit only, no refit', '—', '334.9', '0.82', '0.66', '', ''),
+        ('dynamic preset + limits, no refit', '—', '333.9', '0.82', '0.66', '', ''),
+        (
+            "dynamic refitted with the limits (the preset's command, from the kinematic refit)",
+            'cmd_linear_gain 0.7838 ± 0.0143; delay_s 0.0140 ± 0.0104; '
+            'cmd_angular_gain_m 0.3737 ± 0.0114',
+            '350.4',
+            '0.78',
+            '0.65',
+            '0.76',
+            '0.82',
+        ),
+        (
+            'dynamic refitted with the limits, from the preset',
+            'cmd_linear_gain 0.7079 ± 0.0148; delay_s 0.0459 ± 0.0077; '
+            'cmd_angular_gain_m 0.3240 ± 0.0088',
+            '319.8',
+            '0.83',
+            '0.65',
+            '0.82',
+            '0.81',
+        ),
+    )
+    table = [
+        '| model, command limits 20 m/s² and 25 rad/s² | fitted ± 1σ | ½‖r‖² | pp_C | fzy_C '
+        '| fzy_C → pp_C | pp_C → fzy_C |',
+        '|---|---|---|---|---|---|---|',
+    ]
+    for name, value, cost, *ratios in rows:
+        cells = ' | '.join(f'×{r}' if r else '—' for r in ratios)
+        table.append(f'| {name} | {value} | {cost} | {cells} |')
+    return [
+        "The Jackal's own command acceleration limits were tried last, as fixed, documented "
+        'values, not fitted: the stock base controller (`jackal_velocity_controller`, a '
+        'ros_control `diff_drive_controller`, jackal/jackal `jackal_control/config/control.yaml`)'
+        ' clamps the change of the commanded v to 20 m/s² and of ω to 25 rad/s² per control '
+        'update, i.e. 0.4 m/s and 0.5 rad/s per 20 ms command period. The simulator has them as '
+        '`cmd_max_linear_accel_mps2` and `cmd_max_angular_accel_radps2` (off, 0, in every '
+        'shipped config). Both presets with the limits added (no refit), then refitted with '
+        "them fixed (kinematic: the fit's own start plus the limits; dynamic: as the preset, "
+        'from that kinematic fit, and once from the preset plus the limits), and '
+        'leave-one-run-out from each (the protocol above):',
+        '',
+        *table,
+        '',
+        'Not adopted: the limits move the dynamic fuzzy prediction away from the robot (×0.65–'
+        '×0.66 instead of ×0.74) at a higher cost (320–350 instead of 263) with no better '
+        "transfer (×0.76–×0.82 / ×0.81–×0.82 instead of ×0.80 / ×0.86), and the kinematic one's "
+        'transfer from pure pursuit to the fuzzy run drops from ×0.87 to ×0.73. The ω limit '
+        'never binds on the '
+        'fuzzy law: on course C its command changes by at most 0.26 rad/s per period (13 '
+        'rad/s², the kinematic preset; pure pursuit jumps by up to 2.4 rad/s twice, at waypoint '
+        'switches), so the sharper fuzzy ω is not a rate the controller would cut, and the ω '
+        'limit alone leaves the dynamic fit as it was (263.2). The v limit acts only at the '
+        'launch from rest, ramping 0 → 2 m/s over 0.1 s instead of the step that kicks the '
+        "dynamic model's torque-limited start (pure pursuit's e(s) at 0.5 m: 0.028 → 0.016 m): "
+        'it changes e(s) up to the first corners only (the fuzzy cost of the first 21 m: '
+        '60 → 123, the same from there on), and there the real runs agree better with the step. '
+        'Numbers from '
+        '`scripts/sim_dynamic_candidates.py --screen NAME=VALUE`, `hrbr-nav sim calibrate '
+        '--from-runs` with `--initial` a config carrying the limits, and '
+        '`scripts/sim_preset_loo.py --model M FILE`, not recomputed by this report.',
+    ]
+
+
 def _page(
     args: argparse.Namespace,
     *,
@@ -391,8 +553,13 @@ def _page(
         'reproduces those and the pure pursuit corners at once. The fit matches e(s), and what '
         'it cannot explain it leaves out, which lowers the predicted RMSE: the kinematic '
         'preset meets the 10 % target, the dynamic one misses 20 % on the fuzzy run. Matching '
-        'the RMSE or the error envelope instead does not carry better to the other law (next '
-        'sections).',
+        'the RMSE or the error envelope instead does not carry better to the other law, and '
+        'neither does a fourth free parameter of the dynamic model (friction, a wheel PID '
+        'gain, the torque limit): the one that meets 20 % on course C, the PID integral '
+        "gain, is a worse optimum and transfers worse; nor do the Jackal controller's own "
+        'command acceleration limits (20 m/s², 25 rad/s², fixed as documented): the ω limit '
+        'never binds on the fuzzy law and the v limit only softens the launch, both fits get '
+        'worse (next sections).',
         '',
         '## Leave one run out',
         '',
@@ -428,7 +595,7 @@ def _page(
                 f"×{min(ratios):.2f}–×{max(ratios):.2f} of the robot's (the preset fitted on "
                 'both: see the table above).'
             )
-    out += ['', *_objective_investigation()]
+    out += ['', *_objective_investigation(), '', *_parameter_investigation()]
     out += [
         '',
         '## Reproduce',
