@@ -45,6 +45,7 @@ from hrbr_fuzzy_nav.geometry.placement import (
     pose_to_mapping,
 )
 from hrbr_fuzzy_nav.params import MAX_SPEED_MPS, resolve_speed
+from hrbr_fuzzy_nav.ros.conversions import twist_to_command
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
 
@@ -113,6 +114,8 @@ LATCHED = QoSProfile(
     depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
 )
 STREAM = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
+STOP_WAIT_S = 5.0
+"""After a complete or aborted status, how long [s] the recorder waits for the stop command."""
 
 
 class EvaluatorNode(Node):
@@ -164,6 +167,9 @@ class EvaluatorNode(Node):
             self.bag_path, topics={topic: spec[1] for topic, spec in topics.items()}
         )
         self.odom_topic = self._resolve(str(self.values['odom_topic']))
+        self.cmd_topic = self._resolve(str(self.values['cmd_topic']))
+        self.last_command_is_stop = False
+        """The last command recorded is zero (the controller's stop)."""
         self.status_topic = self._resolve(str(self.values['status_topic']))
         self.done_reason = ''
         self.abort_reason = ''
@@ -211,6 +217,11 @@ class EvaluatorNode(Node):
             self.recorder.write(topic, now_ns if now_ns > 0 else time.time_ns(), data)
             if topic == self.odom_topic:
                 self._check_time_limit(deserialize_message(data, msg_type))
+            elif topic == self.cmd_topic:
+                command = twist_to_command(deserialize_message(data, msg_type))
+                self.last_command_is_stop = (
+                    command.linear_vel == 0.0 and command.angular_vel == 0.0
+                )
             elif topic == self.status_topic:
                 status = json.loads(deserialize_message(data, msg_type).data)
                 state = status.get('state')
@@ -229,6 +240,16 @@ class EvaluatorNode(Node):
                     )
 
         return callback
+
+    def stop_recorded(self) -> bool:
+        """Whether the run's end is in the bag: the stop after a complete or aborted status.
+
+        The controller publishes the status, then its stop commands, on different topics, so
+        the recorder can hear the status first; closing then would lose the stop (and the
+        score's last command). A run ended by the time limit has no stop to wait for.
+        """
+        stopped_by_status = self.done_reason == 'course complete' or bool(self.abort_reason)
+        return not stopped_by_status or self.last_command_is_stop
 
     def _check_time_limit(self, msg: Odometry) -> None:
         limit_s = float(self.values['time_limit'])
@@ -331,7 +352,9 @@ def main(args: list[str] | None = None) -> int:
                 node = EvaluatorNode()
                 evaluator = node
                 spin(node, until=lambda: bool(evaluator.done_reason))
-                # Take what is already queued (the last commands before the stop) before closing.
+                # The controller's stop follows its final status on another topic: wait for it
+                # (with a deadline), then take what is already queued before closing.
+                spin(node, until=evaluator.stop_recorded, duration_s=STOP_WAIT_S)
                 spin(node, duration_s=0.2)
             except StopRequested as stop:
                 interrupted = f'interrupted by {stop}'
