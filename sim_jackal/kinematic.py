@@ -80,10 +80,29 @@ if TYPE_CHECKING:
     from collections.abc import Mapping
     from pathlib import Path
 
-__all__ = ['KinematicJackal', 'KinematicParams']
+__all__ = ['KinematicJackal', 'KinematicParams', 'step_boundaries']
 
 _TIME_TOL_S = 1e-12
 """Two times closer than this are the same instant (CommandDelay uses the same tolerance)."""
+
+
+def step_boundaries(t_start: float, duration_s: float, dt_s: float) -> list[float]:
+    """The internal step ends of one :meth:`KinematicJackal.step` of ``duration_s`` [s].
+
+    Whole internal steps plus a remainder; the boundaries are t_start + k·dt (computed, not
+    accumulated) and the last is t_start + duration_s exactly (the batched tuning plant cuts
+    its periods with this too).
+    """
+    ratio = duration_s / dt_s
+    whole = round(ratio) if abs(ratio - round(ratio)) < 1e-9 else math.floor(ratio)
+    boundaries = [t_start + k * dt_s for k in range(1, whole + 1)]
+    t_end = t_start + duration_s
+    if not boundaries or t_end - boundaries[-1] > _TIME_TOL_S:
+        boundaries.append(t_end)
+    else:
+        boundaries[-1] = t_end
+    return boundaries
+
 
 _DRIVE = JackalParams()
 """The dynamic Jackal's command mapping and rim speed limit (PAPER.md §5), shared, not copied."""
@@ -373,17 +392,7 @@ class KinematicJackal:
         )
         t_start = self._t_s
         dt_s = self.params.dt_s
-        # Whole internal steps plus a remainder; the boundaries are t_start + k·dt (computed,
-        # not accumulated) and the end is t_start + duration_s exactly.
-        ratio = duration_s / dt_s
-        whole = round(ratio) if abs(ratio - round(ratio)) < 1e-9 else math.floor(ratio)
-        boundaries = [t_start + k * dt_s for k in range(1, whole + 1)]
-        t_end = t_start + duration_s
-        if not boundaries or t_end - boundaries[-1] > _TIME_TOL_S:
-            boundaries.append(t_end)
-        else:
-            boundaries[-1] = t_end
-        for t_next in boundaries:
+        for t_next in step_boundaries(t_start, duration_s, dt_s):
             self._advance_to(t_next)
         self._state = self._make_state()
         return self._state

@@ -35,6 +35,7 @@ import numpy as np
 
 from hrbr_fuzzy_nav.errors import ParamError
 from sim_jackal.dynamic.params import JackalParams
+from sim_jackal.kinematic import step_boundaries
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -46,7 +47,7 @@ if TYPE_CHECKING:
 
     IntArray = npt.NDArray[np.int64]
 
-__all__ = ['BatchKinematic', 'BatchState', 'period_boundaries']
+__all__ = ['BatchKinematic', 'BatchState']
 
 _TIME_TOL_S = 1e-12
 """Two times closer than this are the same instant (as in :mod:`sim_jackal.kinematic`)."""
@@ -87,19 +88,6 @@ class _PieceLayout:
     inside: npt.NDArray[np.bool_]  # (N,): the released command acts in this period
     inside_twice: npt.NDArray[np.bool_]  # (2N,)
     lags: _LagLayout
-
-
-def period_boundaries(t_start: float, duration_s: float, dt_s: float) -> list[float]:
-    """Return the internal step ends of one ``step`` call, as ``KinematicJackal.step`` cuts it."""
-    ratio = duration_s / dt_s
-    whole = round(ratio) if abs(ratio - round(ratio)) < 1e-9 else math.floor(ratio)
-    boundaries = [t_start + k * dt_s for k in range(1, whole + 1)]
-    t_end = t_start + duration_s
-    if not boundaries or t_end - boundaries[-1] > _TIME_TOL_S:
-        boundaries.append(t_end)
-    else:
-        boundaries[-1] = t_end
-    return boundaries
 
 
 def _column(params: Sequence[KinematicParams], name: str) -> FloatArray:
@@ -208,7 +196,7 @@ class BatchKinematic:
             if self._pushed:
                 msg = 'BatchKinematic: the control period changed during a run'
                 raise ParamError(msg)
-        # The internal steps of a period (period_boundaries): `whole` steps of dt_s, the last
+        # The internal steps of a period (step_boundaries): `whole` steps of dt_s, the last
         # one ending at the period's end, plus one if a remainder is left.
         ratio = period_s / self.dt_s
         whole = round(ratio) if abs(ratio - round(ratio)) < 1e-9 else math.floor(ratio)
@@ -321,7 +309,7 @@ class BatchKinematic:
 
         The release of each candidate falls at the same offset into every period (its delay
         modulo the period), so after the first periods the layout comes from the cache; the
-        offsets are compared to 1e-10 s. The boundaries of the period (``period_boundaries``)
+        offsets are compared to 1e-10 s. The boundaries of the period (``step_boundaries``)
         are built only when the layout is not in the cache.
         """
         t_end = t_start + duration_s
@@ -333,7 +321,7 @@ class BatchKinematic:
         cached = self._layouts.get(key)
         if cached is not None:
             return cached
-        bounds = np.array([t_start, *period_boundaries(t_start, duration_s, self.dt_s)])
+        bounds = np.array([t_start, *step_boundaries(t_start, duration_s, self.dt_s)])
         pieces = bounds.size  # K sub-intervals + 1 spare piece
         k_steps = pieces - 1
         index = np.searchsorted(bounds, np.where(inside, release, t_end))
