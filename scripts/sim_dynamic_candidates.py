@@ -118,17 +118,15 @@ def main() -> None:
         ),
         flush=True,
     )
-    for k, held_out in enumerate(runs):
-        rest = [run for j, run in enumerate(runs) if j != k]
-        result = fit.fit_runs(
-            rest, model='dynamic', start=joint.params, global_stage=False, max_evaluations=4
-        )
-        predicted = compare_run(held_out, result.params, label='dynamic').metrics()
+    for result, prediction in fit.leave_one_out(
+        runs, model='dynamic', start=joint.params, global_stage=False, max_evaluations=4
+    ):
+        predicted = prediction.metrics()
         print(
             json.dumps(
                 {
-                    'fitted_on': [run.name for run in rest],
-                    'predicts': held_out.name,
+                    'fitted_on': list(result.run_names),
+                    'predicts': prediction.run.name,
                     'rmse_ratio': round(float(predicted['rmse_ratio']), 4),
                     'fitted': {v.parameter.name: round(v.value, 5) for v in result.values},
                 }

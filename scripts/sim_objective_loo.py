@@ -29,7 +29,6 @@ import numpy as np
 import hrbr_fuzzy_nav.runner as runner_module
 from sim_jackal.calibration import fit
 from sim_jackal.calibration.runs import load_runs
-from sim_jackal.calibration.validate import compare_run
 from sim_jackal.dynamic.params import load_jackal_params
 from sim_jackal.kinematic import KinematicJackal
 from sim_jackal.vehicles import make_vehicle
@@ -100,17 +99,15 @@ def main() -> None:
         start, budget = vehicle.params, 20
     else:
         start, budget = load_jackal_params('config/jackal_real.yaml'), 4
-    for k, held_out in enumerate(runs):
-        rest = [run for j, run in enumerate(runs) if j != k]
-        result = fit.fit_runs(
-            rest, model=model, start=start, global_stage=False, max_evaluations=budget
-        )
-        predicted = compare_run(held_out, result.params, label=model).metrics()
+    for result, prediction in fit.leave_one_out(
+        runs, model=model, start=start, global_stage=False, max_evaluations=budget
+    ):
+        predicted = prediction.metrics()
         print(
             json.dumps(
                 {
-                    'fitted_on': [run.name for run in rest],
-                    'predicts': held_out.name,
+                    'fitted_on': list(result.run_names),
+                    'predicts': prediction.run.name,
                     'rmse_ratio': round(float(predicted['rmse_ratio']), 4),
                     'max_error_ratio': round(float(predicted['max_error_ratio']), 4),
                     'cct_ratio': round(float(predicted['cct_ratio']), 5),

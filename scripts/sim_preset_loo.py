@@ -70,21 +70,19 @@ def main() -> None:
         ),
         flush=True,
     )
-    for k, held_out in enumerate(runs):
-        rest = [run for j, run in enumerate(runs) if j != k]
-        result = fit.fit_runs(
-            rest,
-            model=args.model,
-            start=params,
-            global_stage=False,
-            max_evaluations=BUDGET[args.model],
-        )
-        predicted = compare_run(held_out, result.params, label=args.model).metrics()
+    for result, prediction in fit.leave_one_out(
+        runs,
+        model=args.model,
+        start=params,
+        global_stage=False,
+        max_evaluations=BUDGET[args.model],
+    ):
+        predicted = prediction.metrics()
         print(
             json.dumps(
                 {
-                    'fitted_on': [run.name for run in rest],
-                    'predicts': held_out.name,
+                    'fitted_on': list(result.run_names),
+                    'predicts': prediction.run.name,
                     'rmse_ratio': round(float(predicted['rmse_ratio']), 4),
                     'cct_ratio': round(float(predicted['cct_ratio']), 5),
                     'fitted': {

@@ -127,7 +127,7 @@ def report_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim report``."""
     from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
     from sim_jackal.calibration.figures import plot_comparisons  # noqa: PLC0415
-    from sim_jackal.calibration.fit import fit_runs  # noqa: PLC0415
+    from sim_jackal.calibration.fit import leave_one_out  # noqa: PLC0415
     from sim_jackal.calibration.runs import load_runs  # noqa: PLC0415
     from sim_jackal.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
     from sim_jackal.dynamic.params import JackalParams, load_jackal_params  # noqa: PLC0415
@@ -160,16 +160,11 @@ def report_command(args: argparse.Namespace) -> int:
     ]
     if not args.no_dynamic_loo:
         plans.append(('dynamic', dyn_preset, args.dynamic_loo_evaluations))
-    for model, start, budget in plans:
-        for k, held_out in enumerate(runs):
-            rest = [run for j, run in enumerate(runs) if j != k]
-            if not rest:
-                break
-            fit = fit_runs(
-                rest, model=model, start=start, global_stage=False, max_evaluations=budget
-            )
-            names = ', '.join(run.name for run in rest)
-            prediction = compare_run(held_out, fit.params, label=f'{model} fitted on {names}')
+    for model, start, budget in plans if len(runs) > 1 else []:
+        for fit, prediction in leave_one_out(
+            runs, model=model, start=start, global_stage=False, max_evaluations=budget
+        ):
+            names = ', '.join(fit.run_names)
             loo.append((names, prediction, {v.parameter.name: v for v in fit.values}))
     args.figure.parent.mkdir(parents=True, exist_ok=True)
     shown = [

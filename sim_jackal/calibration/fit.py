@@ -542,9 +542,12 @@ def leave_one_out(
     *,
     model: Literal['kinematic', 'dynamic'],
     start: VehicleParams | None = None,
+    global_stage: bool | None = None,
     max_evaluations: int = 40,
 ) -> list[tuple[ClosedLoopFit, Comparison]]:
     """Fit on all runs but one and predict the one left out, for every run.
+
+    ``start``, ``global_stage`` and ``max_evaluations`` go to :func:`fit_runs`.
 
     Returns:
         One (fit without run k, prediction of run k) per run.
@@ -558,8 +561,15 @@ def leave_one_out(
     out: list[tuple[ClosedLoopFit, Comparison]] = []
     for k, held_out in enumerate(runs):
         rest = [run for j, run in enumerate(runs) if j != k]
-        fit = fit_runs(rest, model=model, start=start, max_evaluations=max_evaluations)
-        out.append((fit, compare_run(held_out, fit.params, label=f'{model} fit without it')))
+        fit = fit_runs(
+            rest,
+            model=model,
+            start=start,
+            global_stage=global_stage,
+            max_evaluations=max_evaluations,
+        )
+        names = ', '.join(run.name for run in rest)
+        out.append((fit, compare_run(held_out, fit.params, label=f'{model} fitted on {names}')))
     return out
 
 
