@@ -6,6 +6,13 @@ equal substeps no longer than ``dt_s``; each substep evaluates the contact force
 (:mod:`sim_jackal.dynamic.contact`) and the wheel PIDs (:mod:`sim_jackal.dynamic.drive`) at the
 current state, then integrates (:mod:`sim_jackal.dynamic.integrator`). No wall clock is read and
 nothing is random, so the same commands give the same trajectory bit for bit.
+
+What the model reports as its pose is its odometry (``JackalParams.odometry_model``): the body's
+pose (``ground_truth``, the authors' simulation), or the pose as the real Jackal's EKF
+estimates it (``wheel_imu``), dead-reckoned in every substep along the body's yaw at the mean
+rim speed of the wheels (trapezoidal speed, mid-substep heading). The controller of a real
+Jackal and the metrics of its runs see the latter; :attr:`DynamicJackal.ground_truth` is the
+body's pose in either case.
 """
 
 from __future__ import annotations
@@ -34,6 +41,12 @@ if TYPE_CHECKING:
     from sim_jackal.dynamic.terrain import Terrain
 
 __all__ = ['DynamicJackal', 'static_equilibrium']
+
+
+def _body_yaw(q: FloatArray) -> float:
+    """The ZYX yaw of the base's orientation quaternion q[3:7] = (x, y, z, w) [rad]."""
+    qx, qy, qz, qw = q.item(3), q.item(4), q.item(5), q.item(6)
+    return math.atan2(2.0 * (qx * qy + qw * qz), 1.0 - 2.0 * (qy * qy + qz * qz))
 
 
 def static_equilibrium(
@@ -161,6 +174,8 @@ class DynamicJackal:
         self._t_s = 0.0
         self._active_cmd = (0.0, 0.0)
         self._targets_mps = (0.0, 0.0)
+        self._wheel_imu = params.odometry_model == 'wheel_imu'
+        self._odom = (0.0, 0.0, 0.0, 0.0)  # x, y, yaw of the estimate; encoder speed
         self.reset(x_m=0.0, y_m=0.0, yaw_rad=0.0)
 
     @property
@@ -227,6 +242,7 @@ class DynamicJackal:
         )
         if isinstance(self.terrain, FlatTerrain):
             self._q = q
+            self._restart_odometry()
             return self.state
         nx, ny, nz = self.terrain.normal(x_m, y_m)
         cos_yaw, sin_yaw = math.cos(yaw_rad), math.sin(yaw_rad)
@@ -248,7 +264,22 @@ class DynamicJackal:
         self.contact._ux, self.contact._uy = ux, uy
         self.contact._t_valid = [t - self.settle_s for t in tv]
         self.pid.integral_m = integral
+        self._restart_odometry()
         return self.state
+
+    def _restart_odometry(self) -> None:
+        """Start the wheel-IMU estimate at the body's pose (as the EKF starts at the robot's)."""
+        q, v = self._q, self._v
+        self._odom = (q.item(0), q.item(1), _body_yaw(q), self._encoder_speed(v))
+
+    def _encoder_speed(self, v: FloatArray) -> float:
+        """The wheel odometry's forward speed: the mean rim speed of the four wheels [m/s]."""
+        return self.params.wheel_radius_m * 0.25 * (v.item(6) + v.item(7) + v.item(8) + v.item(9))
+
+    @property
+    def ground_truth(self) -> VehicleState:
+        """The body's own pose and velocities (what :attr:`state` is with ``ground_truth``)."""
+        return self._body_state()
 
     def step(
         self, linear_vel_cmd: float, angular_vel_cmd: float, duration_s: float
@@ -297,6 +328,8 @@ class DynamicJackal:
         q, v, t = self._q, self._v, t_start
         cmd, (left, right) = self._active_cmd, self._targets_mps
         wheel_tau = self.wheel_torques_nm
+        wheel_imu, encoder_speed = self._wheel_imu, self._encoder_speed
+        odom_x, odom_y, odom_yaw, odom_v = self._odom
         for _ in range(substeps):
             new_cmd = active(t)
             if new_cmd != cmd:
@@ -318,6 +351,15 @@ class DynamicJackal:
             tau[9] += wheel_tau[3]
             q, v = integrate(model, data, q, v, np.array(tau), dt_s=h)
             t += h
+            if wheel_imu:
+                # Dead reckoning over the substep: mid-step heading, mean encoder speed.
+                yaw, speed = _body_yaw(q), encoder_speed(v)
+                heading = odom_yaw + 0.5 * wrap_to_pi(yaw - odom_yaw)
+                step_m = 0.5 * (speed + odom_v) * h
+                odom_x += step_m * math.cos(heading)
+                odom_y += step_m * math.sin(heading)
+                odom_yaw, odom_v = yaw, speed
+        self._odom = (odom_x, odom_y, odom_yaw, odom_v)
         self._q, self._v = q, v
         self._t_s = t_start + duration_s
         self._active_cmd, self._targets_mps = cmd, (left, right)
@@ -326,7 +368,21 @@ class DynamicJackal:
 
     @property
     def state(self) -> VehicleState:
-        """Return the current state (body-frame velocities, ZYX roll-pitch-yaw)."""
+        """Return the current state as the odometry reports it (``params.odometry_model``).
+
+        ``ground_truth``: the body's pose and body-frame velocities (ZYX roll-pitch-yaw).
+        ``wheel_imu`` (:data:`sim_jackal.dynamic.params.ODOMETRY_MODELS`): the Jackal EKF's
+        estimate: the body's yaw, yaw rate, height, roll and pitch (the IMU), the position
+        dead-reckoned along that yaw at the encoders' mean rim speed, which is also the
+        forward speed, and no lateral speed.
+        """
+        body = self._body_state()
+        if not self._wheel_imu:
+            return body
+        odom_x, odom_y, _, odom_v = self._odom
+        return replace(body, x_m=odom_x, y_m=odom_y, v_mps=odom_v, v_lateral_mps=0.0)
+
+    def _body_state(self) -> VehicleState:
         q, v = self._q.tolist(), self._v.tolist()
         qx, qy, qz, qw = q[3], q[4], q[5], q[6]
         r00 = 1.0 - 2.0 * (qy * qy + qz * qz)

@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from collections.abc import Mapping
 
 __all__ = [
+    'ODOMETRY_MODELS',
     'WHEEL_NAMES',
     'JackalParams',
     'load_jackal_params',
@@ -84,6 +85,11 @@ class JackalParams:
             jackal_control/config/control.yaml: 20 m/s²).
         cmd_max_angular_accel_radps2: command acceleration limit on ω [rad/s²], ≥ 0, 0 = none
             (the same file: 25 rad/s²).
+        odometry_model: what the model's pose (its odometry) is, one of
+            :data:`ODOMETRY_MODELS`: ``ground_truth`` (the body's pose, the authors' simulation)
+            or ``wheel_imu`` (the pose as the Jackal's own EKF estimates it: yaw from the body,
+            position dead-reckoned along it at the wheels' mean rim speed, no lateral motion;
+            :class:`sim_jackal.dynamic.jackal.DynamicJackal`).
     """
 
     chassis_mass_kg: float = 16.523
@@ -121,6 +127,7 @@ class JackalParams:
     dt_s: float = 0.0005
     cmd_max_linear_accel_mps2: float = 0.0
     cmd_max_angular_accel_radps2: float = 0.0
+    odometry_model: str = 'ground_truth'
 
     def __post_init__(self) -> None:
         _validate(self)
@@ -131,8 +138,18 @@ class JackalParams:
         return self.chassis_mass_kg + 4.0 * self.wheel_mass_kg
 
 
-# Field kinds for checking a loaded file: 'float', 'int', 'vec3', 'mat3', 'hubs'.
+ODOMETRY_MODELS: tuple[str, ...] = ('ground_truth', 'wheel_imu')
+"""Values of :attr:`JackalParams.odometry_model`.
+
+``wheel_imu`` is the Jackal's odometry: its ``/odometry/filtered`` is a robot_localization EKF
+(jackal/jackal jackal_control/config/robot_localization.yaml) fusing the base controller's wheel
+odometry (vx, vy, vz and vyaw; a differential-drive odometry reports vy = 0) with the IMU's
+orientation and rates, so the estimated position moves along the estimated heading at the
+encoders' speed: a skid-steer robot's sideways slip in turns is not in it."""
+
+# Field kinds for checking a loaded file: 'float', 'int', 'vec3', 'mat3', 'hubs', 'choice'.
 _FIELD_KINDS: dict[str, str] = {
+    'odometry_model': 'choice',
     'chassis_box_size_m': 'vec3',
     'chassis_com_m': 'vec3',
     'chassis_inertia_kgm2': 'mat3',
@@ -190,6 +207,10 @@ def _validate(p: JackalParams) -> None:
         raise SimConfigError(msg)
     for name in _RANGES:
         _check_range(name, float(getattr(p, name)))
+    if p.odometry_model not in ODOMETRY_MODELS:
+        allowed = ', '.join(ODOMETRY_MODELS)
+        msg = f'odometry_model must be one of {allowed}, got {p.odometry_model!r}'
+        raise SimConfigError(msg)
     _check_vec('chassis_box_size_m', p.chassis_box_size_m, positive=True)
     _check_vec('chassis_com_m', p.chassis_com_m)
     _check_vec('wheel_inertia_kgm2', p.wheel_inertia_kgm2, positive=True)
@@ -291,6 +312,11 @@ def _to_vec3(path: Path, name: str, raw: object) -> Vec3:
 
 def _convert(path: Path, name: str, raw: object) -> object:
     kind = _FIELD_KINDS.get(name, 'float')
+    if kind == 'choice':
+        if not isinstance(raw, str):
+            msg = f'{path}: {name} must be one of {", ".join(ODOMETRY_MODELS)}, got {raw!r}'
+            raise SimConfigError(msg)
+        return raw
     if kind == 'int':
         if isinstance(raw, bool) or not isinstance(raw, int):
             msg = f'{path}: {name} must be an integer, got {raw!r}'
@@ -307,8 +333,11 @@ def _convert(path: Path, name: str, raw: object) -> object:
     return _to_float(path, name, raw)
 
 
-_OPTIONAL = frozenset({'cmd_max_linear_accel_mps2', 'cmd_max_angular_accel_radps2'})
-"""Fields a file may leave out (their default, 0, is off): the command acceleration limits."""
+_OPTIONAL = frozenset(
+    {'cmd_max_linear_accel_mps2', 'cmd_max_angular_accel_radps2', 'odometry_model'}
+)
+"""Fields a file may leave out: the command acceleration limits (default 0, off) and the
+odometry model (default ``ground_truth``)."""
 
 
 def params_from_mapping(data: Mapping[str, object], *, source: Path) -> JackalParams:

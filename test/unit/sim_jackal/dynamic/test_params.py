@@ -192,3 +192,15 @@ def test_command_acceleration_limits_are_optional_in_a_file(tmp_path: Path) -> N
     data['cmd_max_angular_accel_radps2'] = -1.0
     with pytest.raises(SimConfigError, match=r'jackal\.yaml: cmd_max_angular_accel_radps2'):
         load_jackal_params(_write(tmp_path, data))
+
+
+def test_odometry_model_is_optional_and_checked_in_a_file(tmp_path: Path) -> None:
+    data = _shipped()
+    assert 'odometry_model' not in data  # the authors' model: ground truth
+    assert load_jackal_params(_write(tmp_path, data)).odometry_model == 'ground_truth'
+    data['odometry_model'] = 'wheel_imu'
+    assert load_jackal_params(_write(tmp_path, data)).odometry_model == 'wheel_imu'
+    for bad in ('gps', 3):
+        data['odometry_model'] = bad
+        with pytest.raises(SimConfigError, match=r'jackal\.yaml: odometry_model must be one of'):
+            load_jackal_params(_write(tmp_path, data))

@@ -296,3 +296,46 @@ def test_command_acceleration_limit_ramps_the_command_reaching_the_wheels() -> N
         plain.step(1.0, 2.0, 0.02)
     assert plain.delay.active(plain.time_s) == (1.0, 2.0)  # off: the command itself
     assert sim.state != plain.state
+
+
+def test_wheel_imu_odometry_is_the_body_pose_without_its_sideways_slip() -> None:
+    """``odometry_model: wheel_imu`` reports the pose as the Jackal's EKF estimates it.
+
+    The body is simulated identically (its ground truth is bit for bit the plain model's); the
+    reported position is dead-reckoned along the body's yaw at the mean rim speed, so in a
+    skidding turn it moves along its own heading while the body slides sideways.
+    """
+    plain = DynamicJackal(JackalParams())
+    ekf = DynamicJackal(JackalParams(odometry_model='wheel_imu'))
+    for sim in (plain, ekf):
+        sim.reset(x_m=1.0, y_m=-2.0, yaw_rad=0.4)
+    assert (ekf.state.x_m, ekf.state.y_m) == (1.0, -2.0)
+    rows = []
+    for k in range(150):
+        omega = 0.0 if k < 50 else 2.0
+        rows.append((plain.step(1.5, omega, 0.02), ekf.step(1.5, omega, 0.02), ekf.ground_truth))
+    truth, odom, body = rows[-1]
+    assert body == truth  # the physics is the same
+    assert odom.yaw_rad == truth.yaw_rad
+    assert odom.omega_radps == truth.omega_radps
+    assert odom.v_lateral_mps == 0.0
+    assert abs(truth.v_lateral_mps) > 0.1  # the body skids in the turn
+    # The launch spins the wheels (the encoders run ahead of the ground); at a steady speed on
+    # the straight the two advance alike.
+    (plain_a, odom_a, _), (plain_b, odom_b, _) = rows[39], rows[49]
+    advance_truth = math.hypot(plain_b.x_m - plain_a.x_m, plain_b.y_m - plain_a.y_m)
+    advance_odom = math.hypot(odom_b.x_m - odom_a.x_m, odom_b.y_m - odom_a.y_m)
+    assert advance_odom == pytest.approx(advance_truth, rel=0.01)
+    # In the turn the estimate leaves the body's path by more than a decimetre.
+    assert math.hypot(odom.x_m - truth.x_m, odom.y_m - truth.y_m) > 0.1
+    # The estimate's own motion is along its heading (no sideways slip in it).
+    (_, a, _), (_, b, _) = rows[-2], rows[-1]
+    direction = math.atan2(b.y_m - a.y_m, b.x_m - a.x_m)
+    mid_yaw = a.yaw_rad + 0.5 * math.remainder(b.yaw_rad - a.yaw_rad, math.tau)
+    assert abs(math.remainder(direction - mid_yaw, math.tau)) < 1e-3
+    assert odom.v_mps == pytest.approx(
+        0.25 * ekf.params.wheel_radius_m * float(np.sum(ekf.v[6:10])), abs=1e-12
+    )
+    # reset starts the estimate again at the body's pose
+    ekf.reset(x_m=0.0, y_m=0.0, yaw_rad=0.0)
+    assert (ekf.state.x_m, ekf.state.y_m, ekf.state.v_mps) == (0.0, 0.0, 0.0)
