@@ -35,6 +35,11 @@ effective n / τ_int). It is a local, linearised, statistical figure: it does no
 biases, such as the few tenths of a percent by which pose noise lengthens a measured path.
 Leave-one-run-out fits (:func:`leave_one_out`) are the honest check of how well a fit carries
 to an unseen run.
+
+Odometry. A real run's poses are the robot's own estimate, so the dynamic model is fitted with
+the odometry a Jackal has (:data:`REAL_ODOMETRY`, ``wheel_imu``: position dead-reckoned along
+the IMU yaw at the encoders' speed; the body's sideways slip in turns is not in it), unless the
+start of the fit says otherwise (a dynamic start keeps its own ``odometry_model``).
 """
 
 from __future__ import annotations
@@ -68,6 +73,7 @@ __all__ = [
     'FIXED_FIELDS',
     'KINEMATIC_PARAMETERS',
     'PATH_LENGTH_TOLERANCE',
+    'REAL_ODOMETRY',
     'ClosedLoopFit',
     'FitParameter',
     'FittedValue',
@@ -301,7 +307,7 @@ def fit_space(
         )
         free = KINEMATIC_PARAMETERS + ((TURN_GAIN,) if timed else ())
     else:
-        base = JackalParams()
+        base = JackalParams(odometry_model=REAL_ODOMETRY)
         free = DYNAMIC_PARAMETERS
     if timed:
         time_base = "the recordings' own stamps (every run is timed)" + (
@@ -322,6 +328,10 @@ def fit_space(
     return base, free, time_base
 
 
+REAL_ODOMETRY = 'wheel_imu'
+"""The dynamic model's odometry when it is fitted to real runs (module docstring): the Jackal's
+robot_localization EKF (:data:`sim_jackal.dynamic.params.ODOMETRY_MODELS`)."""
+
 DYNAMIC_WHEEL_LAG_S = 0.1
 """The dynamic model's own speed response time (its wheel loop, docs/simulator.md) [s]."""
 
@@ -332,13 +342,16 @@ _DYNAMIC_SPEED_RATIO = 1.950 / (2.0 * 0.9782)
 def dynamic_start(kinematic: KinematicParams) -> JackalParams:
     """A start for the dynamic fit from a kinematic fit: same speed, same total delay.
 
+    Its odometry is a real Jackal's (:data:`REAL_ODOMETRY`), as the kinematic model's pose is:
+    no sideways motion.
+
     g = speed_gain / (the dynamic model's speed ÷ g v at 2 m/s), and the delay is the
     kinematic delay plus its yaw lag minus the dynamic model's own response time
     (:data:`DYNAMIC_WHEEL_LAG_S`), at least 0.
     """
     total_s = kinematic.delay_s + kinematic.turn_time_constant_s - DYNAMIC_WHEEL_LAG_S
     return replace(
-        JackalParams(),
+        JackalParams(odometry_model=REAL_ODOMETRY),
         cmd_linear_gain=kinematic.speed_gain / _DYNAMIC_SPEED_RATIO,
         delay_s=max(0.0, total_s),
         cmd_max_linear_accel_mps2=kinematic.cmd_max_linear_accel_mps2,
@@ -468,6 +481,8 @@ def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
         # The start's fixed, documented values (the command acceleration limits) are part of
         # the model that is fitted, not of the fit's free parameters.
         base = replace(base, **fixed_values(start))  # type: ignore[arg-type]
+        if isinstance(start, JackalParams) and isinstance(base, JackalParams):
+            base = replace(base, odometry_model=start.odometry_model)
     x0 = np.array(
         [getattr(start if start is not None else base, name) for name in names], dtype=float
     )

@@ -73,6 +73,18 @@ def preset_text(fit: ClosedLoopFit, *, command: str, runs: Sequence[str]) -> str
             '#   (jackal/jackal jackal_control/config/control.yaml, jackal_velocity_controller: '
             'linear.x and angular.z max_acceleration)'
         )
+    odometry = getattr(fit.params, 'odometry_model', None)
+    if odometry == 'wheel_imu':
+        header.append(
+            '# Odometry (fixed, not fitted): odometry_model = wheel_imu: the pose is the Jackal '
+            "EKF's, dead-reckoned along the IMU yaw"
+        )
+        header.append(
+            "#   at the encoders' speed, no sideways slip (jackal/jackal "
+            'jackal_control/config/robot_localization.yaml; docs/sim_to_real.md)'
+        )
+    elif odometry is not None:
+        header.append(f'# Odometry (fixed, not fitted): odometry_model = {odometry}')
     header.append('# Residuals (RMS of e_sim(s) − e_real(s); path length sim/real − 1):')
     for name, res in fit.residuals().items():
         header.append(

@@ -16,11 +16,11 @@ import pytest
 import yaml
 
 from hrbr_fuzzy_nav.cli import main
-from sim_jackal.calibration.fit import dynamic_start, fit_runs
+from sim_jackal.calibration.fit import REAL_ODOMETRY, dynamic_start, fit_runs, fit_space
 from sim_jackal.calibration.presets import preset_text
 from sim_jackal.calibration.runs import load_runs
 from sim_jackal.calibration.validate import compare_run
-from sim_jackal.dynamic.params import load_jackal_params
+from sim_jackal.dynamic.params import JackalParams, load_jackal_params
 from sim_jackal.kinematic import KinematicJackal
 from sim_jackal.vehicles import make_vehicle
 
@@ -127,7 +127,7 @@ def test_the_dynamic_preset_predicts_the_real_runs_as_recorded(
         c = compare_run(run, params, label='dynamic preset')
         # The preset file's residuals are what its parameters give (deterministic model).
         assert c.profile_rms_m == pytest.approx(residuals[run.name]['profile_rms_m'], abs=2e-4)
-        # Issue 10 §3 asks for 20 %: met for pure pursuit (-18 %), missed for the fuzzy run
+        # Issue 10 §3 asks for 20 %: met for pure pursuit (-2 %), missed for the fuzzy run
         # (-26 %; docs/sim_to_real.md). The default model is ×3.0 / ×2.3 off.
         ratio = c.simulated.score.rmse_m / run.score.rmse_m
         assert abs(ratio - 1.0) <= (0.20 if run.law == 'pure_pursuit' else 0.30), ratio
@@ -145,6 +145,33 @@ def test_closed_loop_checks_the_vehicle_config_before_starting(
     assert str(bad) in err[0]
     assert 'delay_s' in err[0]
     assert not (tmp_path / 'out').exists()
+
+
+def test_the_dynamic_fit_and_preset_use_the_jackal_odometry(
+    real_runs: tuple[RealRun, ...],
+) -> None:
+    """A real run's poses are the robot's EKF estimate: the dynamic fit reports the pose so.
+
+    The fit's base and a start made from a kinematic fit use ``wheel_imu`` (fixed, not
+    fitted); a dynamic start keeps its own; the shipped preset says so in its header.
+    """
+    base, free, _ = fit_space('dynamic', real_runs)
+    assert isinstance(base, JackalParams)
+    assert base.odometry_model == REAL_ODOMETRY == 'wheel_imu'
+    assert 'odometry_model' not in [p.name for p in free]
+    preset = make_vehicle('kinematic', config_path=KINEMATIC_PRESET)
+    assert isinstance(preset, KinematicJackal)
+    assert dynamic_start(preset.params).odometry_model == 'wheel_imu'
+    shipped = load_jackal_params(DYNAMIC_PRESET)
+    assert shipped.odometry_model == 'wheel_imu'
+    assert 'robot_localization.yaml' in DYNAMIC_PRESET.read_text(encoding='utf-8')
+    assert load_jackal_params(CONFIG / 'jackal.yaml').odometry_model == 'ground_truth'
+    body_pose = replace(shipped, odometry_model='ground_truth')
+    fit = fit_runs(
+        real_runs[:1], model='dynamic', start=body_pose, global_stage=False, max_evaluations=1
+    )
+    assert isinstance(fit.params, JackalParams)
+    assert fit.params.odometry_model == 'ground_truth'
 
 
 def test_a_fit_keeps_the_command_acceleration_limits_of_its_start(
