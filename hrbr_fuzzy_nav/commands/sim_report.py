@@ -207,6 +207,114 @@ def _target_lines(comparisons: list[Comparison]) -> list[str]:
     return lines
 
 
+PREVIOUS_DYNAMIC = (
+    'cmd_linear_gain 0.7208 ± 0.0090; delay_s 0.0421 ± 0.0056; cmd_angular_gain_m 0.3333 ± 0.0045',
+    '263.3',
+    ('0.83', '0.74', '0.80', '0.86'),
+)
+"""The dynamic preset before ``odometry_model: wheel_imu`` (its pose the body's): fitted values,
+½‖r‖², course-C RMSE ratios pp / fuzzy and leave-one-run-out fzy → pp / pp → fzy (measured with
+this report's protocol on commit 07ab3d5)."""
+
+PREVIOUS_NOTE = (
+    'Measured before the odometry model above was adopted: the dynamic rows are of the previous '
+    "preset, whose pose was the body's (g 0.7208, delay 42 ms, c 0.3333 m, ½‖r‖² 263.3); the "
+    'kinematic rows are unaffected (the kinematic model has no sideways slip).'
+)
+
+
+def _odometry_section(
+    dyn_record: dict[str, object],
+    comparisons: list[Comparison],
+    loo: list[tuple[str, Comparison, dict[str, FittedValue]]],
+) -> list[str]:
+    """Why the dynamic preset's pose is the Jackal EKF's estimate, with the before/after table."""
+    fitted = dyn_record['fitted']
+    assert isinstance(fitted, dict)  # noqa: S101 - written by preset_text
+    values = '; '.join(
+        f'{name} {item["value"]:.4f} ± {item["sigma"] or math.nan:.4f}'
+        for name, item in fitted.items()
+    )
+    ratio = {
+        c.run.name: float(c.metrics()['rmse_ratio'])
+        for c in comparisons
+        if c.model_label.startswith('dynamic preset')
+    }
+    loo_ratio = {
+        p.run.name: float(p.metrics()['rmse_ratio'])
+        for _, p, _ in loo
+        if p.model_label.startswith('dynamic')
+    }
+    now = [ratio.get('pp_C'), ratio.get('fzy_C'), loo_ratio.get('pp_C'), loo_ratio.get('fzy_C')]
+    cells = ' | '.join('—' if r is None else f'×{r:.2f}' for r in now)
+    old_values, old_cost, old_ratios = PREVIOUS_DYNAMIC
+    old_cells = ' | '.join(f'×{r}' for r in old_ratios)
+    cost = float(str(dyn_record['cost']))
+    delay = fitted['delay_s']['value']
+    return [
+        "## The odometry: the robot's poses are its own estimate",
+        '',
+        "The real runs' poses are the Jackal's `/odometry/filtered`, a robot_localization EKF "
+        '(jackal/jackal `jackal_control/config/robot_localization.yaml`) that fuses the base '
+        "controller's wheel odometry (vx, vy, vz and vyaw; a differential-drive odometry reports "
+        "vy = 0) with the IMU's orientation and rates. Such an estimate moves along its own "
+        "heading at the encoders' speed: a skid-steer robot's sideways slip in turns is not in "
+        "it. The robot's controller steered by it and Table 10 is computed on it. The runs say "
+        'the same. The law is a function of the pose, so the heading the controller was given '
+        'can be solved for, pose by pose, from the logged ω (`scripts/sim_heading_slip.py`): '
+        'replayed with the direction of travel as heading the law gives the logged ω on every '
+        'straight (RMS 0.049 / 0.064 rad/s over the whole runs, all of it in the turns), and in '
+        'the turns (|ω| > 0.5 rad/s) the solved heading lies within −0.002 / −0.003 rad on '
+        'average of the direction the poses moved (β · sign(ω); RMS 0.029 / 0.021 rad, pose '
+        "noise). The dynamic model's body, skidding, slides outwards: its heading points "
+        '0.072 / 0.064 rad (4°) further into the turn than its direction of travel on the same '
+        "runs (the previous preset), and the same solve applied to the model's own poses and "
+        'commands recovers that to 0.0004 rad, so the '
+        "method would have seen it on the robot. A model whose pose is the body's therefore "
+        'steers by, and is scored on, a different pose than the robot was. The dynamic preset '
+        'reports the pose as the EKF does (`odometry_model: wheel_imu`, '
+        '`sim_jackal/dynamic/jackal.py`: dead reckoning in every substep along the body yaw at '
+        'the mean rim speed; fixed, not fitted; the default model keeps the body pose, as the '
+        "authors' simulation). Same three free parameters, same objective, same protocol:",
+        '',
+        '| dynamic preset | fitted ± 1σ | ½‖r‖² | pp_C | fzy_C | fzy_C → pp_C | pp_C → fzy_C |',
+        '|---|---|---|---|---|---|---|',
+        f"| pose = the body's (before) | {old_values} | {old_cost} | {old_cells} |",
+        f'| pose = the EKF estimate (shipped) | {values} | {cost:.1f} | {cells} |',
+        '',
+        f'The cost falls by {100 * (1 - cost / float(old_cost)):.0f} % with no parameter '
+        f'added, the delay comes out at {1000 * delay:.0f} ms, the 68–75 ms the authors '
+        'measured on the robot (PAPER.md §5), where the body-pose fit needed 42 ms, and the '
+        'values fitted on either run alone agree within 1–2 % (leave one run out, above; '
+        'before: g 0.721 / 0.771, delay 33 / 20 ms). The fuzzy RMSE is the most sensitive '
+        'number of all: fitted on pure pursuit alone, with values within 1.5 % of the '
+        "preset's, the model predicts it at ×0.63 (before ×0.86), while the transfer the other "
+        'way improves (×0.96, before ×0.80). In the shipped '
+        'preset the body still slides (0.051 / 0.054 rad), the reported pose does not (−0.0001 '
+        '/ −0.0005 rad), as on the robot. It does not close the fuzzy corners: the fuzzy '
+        'prediction stays at the previous ×0.74. On course 3, which neither preset saw '
+        "(Table 10's experimental rows, pure pursuit / fuzzy 0.0399 / 0.0208 m, CCT 29.90 / "
+        '29.19 s; `hrbr-nav run --course course3_b --law L --model dynamic --vehicle-config '
+        'config/jackal_real.yaml`, started on the first waypoint as in docs/results.md), the '
+        'shipped preset predicts 0.0387 / 0.0185 m (×0.97 / ×0.89, CCT 29.90 / 29.22 s) where '
+        'the body-pose preset gave 0.0316 / 0.0177 m (×0.79 / ×0.85; the kinematic preset: '
+        '×0.95 / ×1.09), both ranking the laws as the robot did. On the figure eight of course '
+        '1 (turns tighter than any in the course-C runs) every preset is far off: 0.0527 / '
+        "0.0271 m against the robot's 0.1078 / 0.1283 m (×0.49 / ×0.21; body pose ×0.37 / "
+        '×0.20). Nor does a fourth free parameter on this '
+        'model (as in "Is a missing physical parameter the cause?" below, from the kinematic '
+        'preset, 10 evaluations, then leave one run out): friction μ 0.777 ± 0.018 (½‖r‖² '
+        '205.5) gives ×0.99 / ×0.75 and ×0.99 / ×0.69, the integral gain Ki 322 ± 27 N '
+        '(214.0) ×0.98 / ×0.73 and ×0.98 / ×0.72. Fixed values show the trade: μ 0.6 reaches '
+        '×0.87 / ×0.95 at ½‖r‖² 264.7 and Ki 250 N ×1.00 / ×0.90 at 244.1, i.e. the fuzzy '
+        "RMSE is bought by matching e(s) worse on both runs; the Jackal's command acceleration "
+        'limits (next sections) now lower the cost slightly (202.9, no refit) and leave the '
+        'ratios (×0.97 / ×0.74). Numbers from `scripts/sim_dynamic_candidates.py` '
+        '(`--free NAME`, `--screen NAME=VALUE`) and `scripts/sim_heading_slip.py '
+        '--config FILE`, not recomputed by this report.',
+    ]
+
+
 def _objective_investigation() -> list[str]:
     """What other fit objectives do to the leave-one-run-out predictions (measured once)."""
     rows = (
@@ -235,6 +343,8 @@ def _objective_investigation() -> list[str]:
         table.append(f'| {name} | {cells} |')
     return [
         '## Is the objective the cause?',
+        '',
+        PREVIOUS_NOTE,
         '',
         'Both presets under-predict the RMSE, the fuzzy run most. A pointwise match of e(s) '
         'shrinks the amplitude where the phase of a corner is uncertain, so the objective '
@@ -310,6 +420,8 @@ def _parameter_investigation() -> list[str]:
         table.append(f'| {name} | {value} | {cost} | {cells} |')
     return [
         '## Is a missing physical parameter the cause?',
+        '',
+        PREVIOUS_NOTE,
         '',
         'The dynamic fit frees the command mapping and the delay; its yaw response otherwise '
         'comes from the wheel PID loop (Kp 4 N s, Ki 500 N, torque limit 7 N m), the ground '
@@ -457,6 +569,7 @@ def _page(
     dyn_c = dyn_fit['cmd_angular_gain_m']
     dyn_speed = dyn_gain['value'] * runs[0].speed_mps * 1.950 / (2.0 * 0.9782)
     speed = gain['value'] * runs[0].speed_mps
+    turns = 'harder' if dyn_c['value'] > 0.275 else 'less'
     speed_sigma = (gain['sigma'] or math.nan) * runs[0].speed_mps
     figure = Path(args.figure)
     try:
@@ -538,8 +651,9 @@ def _page(
         f"{dyn_gain['sigma'] or math.nan:.4f} (the authors' 0.9782) gives a steady "
         f'{dyn_speed:.3f} m/s at the 2 m/s command, and its delay is '
         f'{1000 * dyn_delay["value"]:.0f} ± {1000 * (dyn_delay["sigma"] or math.nan):.0f} ms on '
-        'top of its own wheel-loop response (about 0.1 s). It also turns harder than the '
-        f"authors' mapping: c = {dyn_c['value']:.4f} ± {dyn_c['sigma'] or math.nan:.4f} m "
+        'top of its own wheel-loop response (about 0.1 s). It also turns '
+        f"{turns} than the authors' mapping: c = {dyn_c['value']:.4f} ± "
+        f'{dyn_c["sigma"] or math.nan:.4f} m '
         'instead of 0.275 m (g and c are correlated, see the preset file).',
         '- **Where the models fall short**: every preset row predicts a smaller RMSE and max '
         'error than the robot had. The real fuzzy run overshoots the first two corners '
@@ -547,10 +661,12 @@ def _page(
         '0.05–0.07 m (figure), and its straights sit closer to the line; nothing in the bounds '
         'reproduces those and the pure pursuit corners at once. The fit matches e(s), and what '
         'it cannot explain it leaves out, which lowers the predicted RMSE: the kinematic '
-        'preset meets the 10 % target, the dynamic one misses 20 % on the fuzzy run. Matching '
-        'the RMSE or the error envelope instead does not carry better to the other law, and '
-        'neither does a fourth free parameter of the dynamic model (friction, a wheel PID '
-        'gain, the torque limit): the one that meets 20 % on course C, the PID integral '
+        'preset meets the 10 % target, the dynamic one misses 20 % on the fuzzy run. The '
+        "dynamic preset's pose is the robot's own estimate, as the real runs' poses are (next "
+        'sections): that fits both runs better and pure pursuit closely, not the fuzzy run. '
+        'Matching the RMSE or the error envelope instead does not carry better to the other '
+        'law, and neither does a fourth free parameter of the dynamic model (friction, a '
+        'wheel PID gain, the torque limit): the one that meets 20 % on course C, the PID integral '
         "gain, is a worse optimum and transfers worse; nor do the Jackal controller's own "
         'command acceleration limits (20 m/s², 25 rad/s², fixed as documented): the ω limit '
         'never binds on the fuzzy law and the v limit only softens the launch, both fits get '
@@ -590,6 +706,7 @@ def _page(
                 f"×{min(ratios):.2f}–×{max(ratios):.2f} of the robot's (the preset fitted on "
                 'both: see the table above).'
             )
+    out += ['', *_odometry_section(dyn_record, comparisons, loo)]
     out += ['', *_objective_investigation(), '', *_parameter_investigation()]
     out += [
         '',
@@ -604,7 +721,7 @@ def _page(
         '```',
         '',
         'Wall time here (2 cores shared with other jobs, load about 12): kinematic fit about '
-        '70 s, dynamic fit about 10 min, this report about 8 min (mostly the dynamic '
+        '70 s, dynamic fit about 3–10 min, this report about 2–8 min (mostly the dynamic '
         'leave-one-out fits; `--no-dynamic-loo` skips them).',
         '',
     ]
