@@ -11,6 +11,11 @@ Not part of the package: it appends one physical parameter of the dynamic model 
 
 ``--screen NAME=VALUE[,NAME=VALUE] …`` instead drives both runs once with the shipped preset
 and those parameters changed (no fit), for a quick look at the direction a parameter pulls.
+``--alone`` fits the three shipped parameters to each run alone (from the preset, 12
+evaluations) and prints the fitted run's own predicted / real RMSE. ``--free none`` repeats
+the preset's fit with its three parameters only. ``--control-rate HZ``
+closes every loop (fit, screen, alone; ``--screen`` with no pair drives the preset as it is)
+at HZ instead of 50 Hz, e.g. 20.3, the rate the real poses came at.
 
 Example: ``.venv/bin/python scripts/sim_dynamic_candidates.py --free ground_friction_mu``.
 Prints one JSON line per result.
@@ -20,9 +25,11 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
+import functools
 import json
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav import runner as runner_module
 from sim_jackal.calibration import fit
 from sim_jackal.calibration.runs import load_runs
 from sim_jackal.calibration.validate import compare_run
@@ -85,14 +92,29 @@ def _ratios(comparisons: Sequence[Comparison]) -> dict[str, float]:
 def main() -> None:
     """Fit with one more free parameter, or screen fixed values."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--free', choices=sorted(CANDIDATES))
-    parser.add_argument('--screen', nargs='*', default=[], metavar='NAME=VALUE[,NAME=VALUE]')
+    parser.add_argument('--free', choices=[*sorted(CANDIDATES), 'none'])
+    parser.add_argument('--screen', nargs='*', default=None, metavar='NAME=VALUE[,NAME=VALUE]')
+    parser.add_argument('--alone', action='store_true')
+    parser.add_argument('--control-rate', type=float, default=50.0, metavar='HZ')
     args = parser.parse_args()
+    if args.control_rate != 50.0:
+        runner_module.run_course = functools.partial(
+            runner_module.run_course, control_rate_hz=args.control_rate
+        )
     runs = load_runs(RUNS)
-    if args.screen:
-        preset = load_jackal_params('config/jackal_real.yaml')
-        for item in args.screen:
-            changes = dict(pair.split('=') for pair in item.split(','))
+    preset = load_jackal_params('config/jackal_real.yaml')
+    if args.alone:
+        for run in runs:
+            alone = fit.fit_runs(
+                [run], model='dynamic', start=preset, global_stage=False, max_evaluations=12
+            )
+            fitted = {v.parameter.name: round(v.value, 5) for v in alone.values}
+            row = {'fitted_on': run.name, 'cost': round(alone.cost, 1), 'fitted': fitted}
+            print(json.dumps({**row, 'rmse_ratio': _ratios(alone.comparisons)}), flush=True)
+        return
+    if args.screen is not None:
+        for item in args.screen or ['']:
+            changes = dict(pair.split('=') for pair in item.split(',') if pair)
             fixed = {name: float(value) for name, value in changes.items()}
             params = replace(preset, **fixed)  # type: ignore[arg-type]
             comparisons = [compare_run(run, params, label='screen') for run in runs]
@@ -102,7 +124,8 @@ def main() -> None:
         return
     if args.free is None:
         parser.error('give --free NAME or --screen NAME=VALUE ...')
-    fit.DYNAMIC_PARAMETERS = (*fit.DYNAMIC_PARAMETERS, CANDIDATES[args.free])
+    if args.free != 'none':
+        fit.DYNAMIC_PARAMETERS = (*fit.DYNAMIC_PARAMETERS, CANDIDATES[args.free])
     kinematic = make_vehicle('kinematic', config_path='config/kinematic_real.yaml')
     assert isinstance(kinematic, KinematicJackal)  # noqa: S101
     joint = fit.fit_runs(runs, model='dynamic', start=kinematic.params, max_evaluations=10)

@@ -307,11 +307,17 @@ def _odometry_section(
         '205.5) gives ×0.99 / ×0.75 and ×0.99 / ×0.69, the integral gain Ki 322 ± 27 N '
         '(214.0) ×0.98 / ×0.73 and ×0.98 / ×0.72. Fixed values show the trade: μ 0.6 reaches '
         '×0.87 / ×0.95 at ½‖r‖² 264.7 and Ki 250 N ×1.00 / ×0.90 at 244.1, i.e. the fuzzy '
-        "RMSE is bought by matching e(s) worse on both runs; the Jackal's command acceleration "
+        'RMSE is bought by matching e(s) worse on both runs. Fitted to the fuzzy run alone '
+        '(from the preset, 12 evaluations) the model reaches ×0.77 of its RMSE (pure pursuit '
+        'alone: ×1.01), as the body-pose model did (×0.78): the fuzzy corner overshoots are '
+        'not a shape it makes in phase with the robot. Closing the loop at the 20.3 Hz the '
+        "poses came at (0.0741 m per pose at the preset's 1.506 m/s) instead of 50 Hz gives "
+        '×1.00 / ×0.88 unrefitted, but refitted it puts the hold into the delay (47 ms) and '
+        "ends at ×0.95 / ×0.75 (½‖r‖² 203.4). The Jackal's command acceleration "
         'limits (next sections) now lower the cost slightly (202.9, no refit) and leave the '
         'ratios (×0.97 / ×0.74). Numbers from `scripts/sim_dynamic_candidates.py` '
-        '(`--free NAME`, `--screen NAME=VALUE`) and `scripts/sim_heading_slip.py '
-        '--config FILE`, not recomputed by this report.',
+        '(`--free NAME`, `--screen NAME=VALUE`, `--alone`, `--free none --control-rate 20.3`) '
+        'and `scripts/sim_heading_slip.py --config FILE`, not recomputed by this report.',
     ]
 
 
