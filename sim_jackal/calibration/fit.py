@@ -83,6 +83,7 @@ __all__ = [
     'fixed_values',
     'leave_one_out',
     'residual_vector',
+    'start_of_fit',
 ]
 
 PATH_LENGTH_TOLERANCE = 0.01
@@ -369,6 +370,33 @@ def fixed_values(params: VehicleParams) -> dict[str, float]:
     return {name: float(getattr(params, name)) for name in FIXED_FIELDS}
 
 
+def start_of_fit(
+    model: Literal['kinematic', 'dynamic'], base: VehicleParams, start: VehicleParams | None
+) -> tuple[VehicleParams, VehicleParams | None]:
+    """The fitted model's fixed part and the start of the local stage.
+
+    A kinematic start of a dynamic fit becomes :func:`dynamic_start`. The start's fixed,
+    documented values (the command acceleration limits, :data:`FIXED_FIELDS`) and, for a
+    dynamic start, its ``odometry_model`` are part of the model that is fitted, not of the
+    fit's free parameters: they replace the base's.
+
+    Args:
+        model: ``kinematic`` or ``dynamic``.
+        base: the base parameters of :func:`fit_space`.
+        start: the start given to :func:`fit_runs`, or None.
+
+    Returns:
+        (base, start), both updated.
+    """
+    if model == 'dynamic' and isinstance(start, KinematicParams):
+        start = dynamic_start(start)
+    if start is not None:
+        base = replace(base, **fixed_values(start))  # type: ignore[arg-type]
+        if isinstance(start, JackalParams) and isinstance(base, JackalParams):
+            base = replace(base, odometry_model=start.odometry_model)
+    return base, start
+
+
 def _with_values(base: VehicleParams, names: Sequence[str], vector: FloatArray) -> VehicleParams:
     values = {name: float(x) for name, x in zip(names, vector, strict=True)}
     return replace(base, **values)  # type: ignore[arg-type]  # numeric fields only
@@ -475,14 +503,7 @@ def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
             count[0] += 1
         return np.column_stack(columns)
 
-    if model == 'dynamic' and isinstance(start, KinematicParams):
-        start = dynamic_start(start)
-    if start is not None:
-        # The start's fixed, documented values (the command acceleration limits) are part of
-        # the model that is fitted, not of the fit's free parameters.
-        base = replace(base, **fixed_values(start))  # type: ignore[arg-type]
-        if isinstance(start, JackalParams) and isinstance(base, JackalParams):
-            base = replace(base, odometry_model=start.odometry_model)
+    base, start = start_of_fit(model, base, start)
     x0 = np.array(
         [getattr(start if start is not None else base, name) for name in names], dtype=float
     )

@@ -16,7 +16,13 @@ import pytest
 import yaml
 
 from hrbr_fuzzy_nav.cli import main
-from sim_jackal.calibration.fit import REAL_ODOMETRY, dynamic_start, fit_runs, fit_space
+from sim_jackal.calibration.fit import (
+    REAL_ODOMETRY,
+    dynamic_start,
+    fit_runs,
+    fit_space,
+    start_of_fit,
+)
 from sim_jackal.calibration.presets import preset_text
 from sim_jackal.calibration.runs import load_runs
 from sim_jackal.calibration.validate import compare_run
@@ -167,11 +173,14 @@ def test_the_dynamic_fit_and_preset_use_the_jackal_odometry(
     assert 'robot_localization.yaml' in DYNAMIC_PRESET.read_text(encoding='utf-8')
     assert load_jackal_params(CONFIG / 'jackal.yaml').odometry_model == 'ground_truth'
     body_pose = replace(shipped, odometry_model='ground_truth')
-    fit = fit_runs(
-        real_runs[:1], model='dynamic', start=body_pose, global_stage=False, max_evaluations=1
-    )
-    assert isinstance(fit.params, JackalParams)
-    assert fit.params.odometry_model == 'ground_truth'
+    fitted_base, start = start_of_fit('dynamic', base, body_pose)
+    assert start is body_pose
+    assert isinstance(fitted_base, JackalParams)
+    assert fitted_base.odometry_model == 'ground_truth'
+    fitted_base, start = start_of_fit('dynamic', base, preset.params)
+    assert isinstance(start, JackalParams)
+    assert isinstance(fitted_base, JackalParams)
+    assert (start.odometry_model, fitted_base.odometry_model) == ('wheel_imu', 'wheel_imu')
 
 
 def test_a_fit_keeps_the_command_acceleration_limits_of_its_start(
