@@ -283,8 +283,9 @@ def _odometry_section(
         f'| pose = the EKF estimate (shipped) | {values} | {cost:.1f} | {cells} |',
         '',
         f'The cost falls by {100 * (1 - cost / float(old_cost)):.0f} % with no parameter '
-        f'added, the delay comes out at {1000 * delay:.0f} ms, the 68–75 ms the authors '
-        'measured on the robot (PAPER.md §5), where the body-pose fit needed 42 ms, and the '
+        f'added, the delay comes out at {1000 * delay:.0f} ms, between the 68 ms the authors '
+        'measured on the robot and the 75 ms of their simulation (PAPER.md §1), where the '
+        'body-pose fit needed 42 ms, and the '
         'values fitted on either run alone agree within 1–2 % (leave one run out, above; '
         'before: g 0.721 / 0.771, delay 33 / 20 ms). The fuzzy RMSE is the most sensitive '
         'number of all: fitted on pure pursuit alone, with values within 1.5 % of the '
