@@ -29,6 +29,8 @@ import functools
 import json
 from typing import TYPE_CHECKING
 
+from loo_lines import print_leave_one_out
+
 from hrbr_fuzzy_nav import runner as runner_module
 from sim_jackal.calibration import fit
 from sim_jackal.calibration.runs import load_runs
@@ -144,18 +146,7 @@ def main() -> None:
     for result, prediction in fit.leave_one_out(
         runs, model='dynamic', start=joint.params, global_stage=False, max_evaluations=4
     ):
-        predicted = prediction.metrics()
-        print(
-            json.dumps(
-                {
-                    'fitted_on': list(result.run_names),
-                    'predicts': prediction.run.name,
-                    'rmse_ratio': round(float(predicted['rmse_ratio']), 4),
-                    'fitted': {v.parameter.name: round(v.value, 5) for v in result.values},
-                }
-            ),
-            flush=True,
-        )
+        print_leave_one_out(result, prediction)
 
 
 if __name__ == '__main__':

@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import argparse
 import functools
-import json
 import math
 from typing import TYPE_CHECKING, Literal
 
+from loo_lines import print_leave_one_out
 import numpy as np
 
 import hrbr_fuzzy_nav.runner as runner_module
@@ -102,20 +102,7 @@ def main() -> None:
     for result, prediction in fit.leave_one_out(
         runs, model=model, start=start, global_stage=False, max_evaluations=budget
     ):
-        predicted = prediction.metrics()
-        print(
-            json.dumps(
-                {
-                    'fitted_on': list(result.run_names),
-                    'predicts': prediction.run.name,
-                    'rmse_ratio': round(float(predicted['rmse_ratio']), 4),
-                    'max_error_ratio': round(float(predicted['max_error_ratio']), 4),
-                    'cct_ratio': round(float(predicted['cct_ratio']), 5),
-                    'fitted': {v.parameter.name: round(v.value, 5) for v in result.values},
-                }
-            ),
-            flush=True,
-        )
+        print_leave_one_out(result, prediction)
 
 
 if __name__ == '__main__':

@@ -30,6 +30,8 @@ import argparse
 import json
 from pathlib import Path
 
+from loo_lines import print_leave_one_out
+
 from sim_jackal.calibration import fit
 from sim_jackal.calibration.runs import load_runs
 from sim_jackal.calibration.validate import VehicleParams, compare_run
@@ -77,22 +79,7 @@ def main() -> None:
         global_stage=False,
         max_evaluations=BUDGET[args.model],
     ):
-        predicted = prediction.metrics()
-        print(
-            json.dumps(
-                {
-                    'fitted_on': list(result.run_names),
-                    'predicts': prediction.run.name,
-                    'rmse_ratio': round(float(predicted['rmse_ratio']), 4),
-                    'cct_ratio': round(float(predicted['cct_ratio']), 5),
-                    'fitted': {
-                        v.parameter.name: [round(v.value, 5), round(v.sigma, 5)]
-                        for v in result.values
-                    },
-                }
-            ),
-            flush=True,
-        )
+        print_leave_one_out(result, prediction)
 
 
 if __name__ == '__main__':
