@@ -82,5 +82,10 @@ setup(
             'hrbr_evaluator = hrbr_fuzzy_nav.ros.evaluator_node:entry_point',
             'jackal_sim = sim_jackal.ros.sim_node:entry_point',
         ],
+        # The control laws (hrbr_fuzzy_nav/control/registry.py); another package adds its own.
+        'hrbr_fuzzy_nav.laws': [
+            'hrbr_fuzzy = hrbr_fuzzy_nav.laws.hrbr_fuzzy:LAW',
+            'pure_pursuit = hrbr_fuzzy_nav.laws.pure_pursuit:LAW',
+        ],
     },
 )

@@ -33,46 +33,39 @@ import numpy as np
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-    from hrbr_fuzzy_nav.control.fuzzy import FuzzySystem
+    from hrbr_fuzzy_nav.control.base import LawParams
 
 TARGET_RATIO = 10.0
 BATCH_SIZES = (1, 16, 64)
 
 
-def _systems(count: int) -> list[FuzzySystem]:
-    from hrbr_fuzzy_nav.control.fuzzy import load_shipped_controller  # noqa: PLC0415
-    from hrbr_fuzzy_nav.tuning.vector import FisVector  # noqa: PLC0415
+def _candidates(law: str, count: int, speed_mps: float = 2.0) -> list[LawParams]:
+    """``count`` records of ``law``: perturbed fuzzy systems, or lookaheads 0.4 m + 0.05 m·k."""
+    from hrbr_fuzzy_nav.control.registry import law_params  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.space import law_space  # noqa: PLC0415
 
-    space = FisVector(load_shipped_controller())
+    if law != 'hrbr_fuzzy':
+        return [
+            law_params(law, {'lookahead_distance': 0.4 + 0.05 * k}, speed_mps=speed_mps)
+            for k in range(count)
+        ]
+    space = law_space(law_params(law, speed_mps=speed_mps))
     rng = np.random.default_rng(0)
     return [space.decode(rng.uniform(-0.2, 0.2, space.dimension)) for _ in range(count)]
 
 
 def _one_by_one(course_name: str, law: str, runs: int, model: str) -> tuple[float, float]:
     """Return (runs per CPU s, runs per wall s) of ``runs`` sequential ``run_course`` calls."""
-    from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.params import LawParams  # noqa: PLC0415
-    from hrbr_fuzzy_nav.runner import run_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.runner import run_law  # noqa: PLC0415
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     course = load_course(course_name)
-    systems = _systems(runs)
+    candidates = _candidates(law, runs, course.speed_mps)
     start = time.perf_counter()
     cpu = time.process_time()
-    for k in range(runs):
-        params = LawParams(lookahead_distance=0.4 + 0.05 * k)
-        tracker = (
-            HrbrFuzzyLaw(params, fis=systems[k]) if law == 'hrbr_fuzzy' else PurePursuitLaw(params)
-        )
-        run_course(
-            course,
-            tracker,
-            make_vehicle(model),
-            speed_mps=course.speed_mps,
-            max_angular_velocity=4.0,
-            far_point_k=0.95,
-        )
+    for params in candidates:
+        run_law(course, params, make_vehicle(model))
     return runs / (time.process_time() - cpu), runs / (time.perf_counter() - start)
 
 
@@ -83,16 +76,10 @@ def _batched(course_name: str, law: str, size: int) -> tuple[float, float]:
 
     course = load_course(course_name)
     plant = make_vehicle('kinematic').params  # type: ignore[attr-defined]
-    systems = _systems(size) if law == 'hrbr_fuzzy' else None
+    candidates = _candidates(law, size, course.speed_mps)
     start = time.perf_counter()
     cpu = time.process_time()
-    run_batch(
-        course,
-        law=law,
-        plants=[plant] * size,
-        systems=systems,
-        lookahead_distance=[0.4 + 0.01 * k for k in range(size)],
-    )
+    run_batch(course, candidates, [plant] * size)
     return size / (time.process_time() - cpu), size / (time.perf_counter() - start)
 
 
@@ -132,18 +119,12 @@ def measure_batch_runs(
         course, 'hrbr_fuzzy', dynamic_runs, 'dynamic'
     )
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.tuning.objective import EvalTask, LawCandidate, evaluate_task  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.objective import EvalTask, evaluate_task  # noqa: PLC0415
     from sim_jackal.dynamic.params import JackalParams  # noqa: PLC0415
 
     tasks = [
-        EvalTask(
-            'dynamic',
-            load_course(course),
-            'hrbr_fuzzy',
-            (LawCandidate(system=s),),
-            (JackalParams(),),
-        )
-        for s in _systems(dynamic_runs)
+        EvalTask('dynamic', load_course(course), (params,), (JackalParams(),))
+        for params in _candidates('hrbr_fuzzy', dynamic_runs)
     ]
     context = multiprocessing.get_context('spawn')
     start = time.perf_counter()

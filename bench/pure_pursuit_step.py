@@ -4,8 +4,8 @@ Measured in one run, on one core, over the same poses along a course (the poses 
 ``bench/loop_latency.py``: the course with a ±0.3 m lateral wiggle):
 
 * ``PurePursuit.compute`` (MATLAB ``controllerPurePursuit``, PAPER.md §4);
-* the full law step ``make_law(name).step(pose, t)`` of ``pure_pursuit`` and ``hrbr_fuzzy``
-  (segment tracker, errors, law, saturation, diagnostics);
+* the full law step ``make_law(law_params(name)).step(pose, t)`` of ``pure_pursuit`` and
+  ``hrbr_fuzzy`` (segment tracker, errors, law, saturation, diagnostics);
 * baselines: a trivial Python function call taking and returning three floats, and one
   ``CompiledFis.evaluate`` of the shipped 40-rule controller on the same poses' errors.
 
@@ -27,8 +27,8 @@ from typing import TYPE_CHECKING, cast
 import numpy as np
 
 from hrbr_fuzzy_nav.control.fuzzy import CompiledFis, load_shipped_controller
-from hrbr_fuzzy_nav.control.laws import make_law
 from hrbr_fuzzy_nav.control.pure_pursuit import PurePursuit
+from hrbr_fuzzy_nav.control.registry import law_params, make_law
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker
 from hrbr_fuzzy_nav.types import Pose2D
@@ -107,7 +107,7 @@ def measure_step_times(
         return len(rows)
 
     def law_step(name: str) -> Callable[[], int]:
-        law = make_law(name)
+        law = make_law(law_params(name))
 
         def run() -> int:
             law.reset(waypoints)

@@ -22,6 +22,7 @@ __all__ = ['build_parser', 'entry_point', 'main']
 
 COMMAND_MODULES: tuple[str, ...] = (
     'courses',
+    'laws',
     'fis',
     'run',
     'closed_loop',

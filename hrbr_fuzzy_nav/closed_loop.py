@@ -21,12 +21,15 @@ import sys
 import time
 from typing import IO, TYPE_CHECKING
 
+from hrbr_fuzzy_nav.control.registry import get_law, resolve_law_params
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
 from hrbr_fuzzy_nav.ros_domain import DomainReservation, reserve_domain_id
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
+    from hrbr_fuzzy_nav.control.base import LawParams
+    from hrbr_fuzzy_nav.schema import ParamValue
     from hrbr_fuzzy_nav.types import Pose2D
 
 __all__ = [
@@ -194,6 +197,20 @@ def _anchor(
         )
 
 
+def _law_record(
+    law: str, values: Mapping[str, ParamValue], params_file: Path | None, speed_mps: float
+) -> LawParams:
+    """The law's complete record (defaults, file, values), path parameters made absolute."""
+    record = resolve_law_params(law, values, params_file, speed_mps=speed_mps)
+    definition = get_law(law)
+    absolute = {
+        s.name: str(Path(str(record.values[s.name])).resolve())
+        for s in definition.full_schema
+        if s.path and record.values[s.name]
+    }
+    return record.with_values(**absolute) if absolute else record
+
+
 def run_closed_loop(
     *,
     course: str,
@@ -204,9 +221,8 @@ def run_closed_loop(
     real_time_factor: float = 0.0,
     domain_id: int | None = None,
     speed_mps: float | None = None,
-    max_angular_velocity: float = 4.0,
-    lookahead_distance: float = 0.5,
-    far_point_k: float = 0.95,
+    law_values: Mapping[str, ParamValue] | None = None,
+    law_params_file: Path | None = None,
     delay_s: float | None = None,
     vehicle_config: Path | None = None,
     odom_rate_hz: float = 50.0,
@@ -222,7 +238,7 @@ def run_closed_loop(
 
     Args:
         course: course name or path.
-        law: ``hrbr_fuzzy`` or ``pure_pursuit``.
+        law: a registered law (``hrbr-nav laws``).
         out_dir: a new folder for the bag and the node logs.
         model: simulator model, ``dynamic`` or ``kinematic``.
         lockstep: the simulator waits for each command (deterministic).
@@ -231,9 +247,10 @@ def run_closed_loop(
         speed_mps: commanded speed [m/s]; the course's ``speed`` if None. Resolved and
             checked here by :func:`~hrbr_fuzzy_nav.params.resolve_speed` and handed to both the
             controller and the evaluator, so all three processes use the same speed.
-        max_angular_velocity: ω limit [rad/s].
-        lookahead_distance: pure pursuit lookahead [m].
-        far_point_k: far point factor [1].
+        law_values: the law's parameters that differ from its defaults (and from
+            ``law_params_file``); the controller is given the law's complete record, the
+            evaluator its ω limit and far-point factor.
+        law_params_file: a law-parameter YAML for the law.
         delay_s: the simulator's command delay [s]; the vehicle config's if None.
         vehicle_config: the simulator's vehicle config or preset (e.g.
             ``config/kinematic_real.yaml``); the shipped one for the model if None.
@@ -257,6 +274,7 @@ def run_closed_loop(
     from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
 
     speed = resolve_speed(speed_mps, course=load_course(course))
+    record = _law_record(law, law_values or {}, law_params_file, speed)
     if out_dir.exists() and any(out_dir.iterdir()):
         msg = f'{out_dir}: output folder exists and is not empty'
         raise InputError(msg)
@@ -282,9 +300,7 @@ def run_closed_loop(
             'law': law,
             'course': course,
             'linear_velocity': speed,
-            'max_angular_velocity': max_angular_velocity,
-            'lookahead_distance': lookahead_distance,
-            'far_point_k': far_point_k,
+            **record.values,
             'control_rate': 0.0,
         },
         'hrbr_evaluator': {
@@ -292,8 +308,8 @@ def run_closed_loop(
             'course': course,
             'law': law,
             'linear_velocity': speed,
-            'max_angular_velocity': max_angular_velocity,
-            'far_point_k': far_point_k,
+            'max_angular_velocity': record.max_angular_velocity,
+            'far_point_k': record.far_point_k,
             'time_limit': time_limit_s,
             'plot': plot,
         },

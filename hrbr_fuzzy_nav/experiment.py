@@ -10,14 +10,17 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.params import LawParams, resolve_speed
+from hrbr_fuzzy_nav.control.registry import all_law_specs, get_law, resolve_law_params
+from hrbr_fuzzy_nav.params import resolve_speed
 
 if TYPE_CHECKING:
     import argparse
     from collections.abc import Callable, Sequence
 
+    from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.plotting import PlotRun
     from hrbr_fuzzy_nav.runner import RunResult
+    from hrbr_fuzzy_nav.schema import ParamValue
 
 __all__ = ['RunSpec', 'execute_run', 'plot_results', 'result_plot_run']
 
@@ -28,14 +31,12 @@ class RunSpec:
 
     Attributes:
         course_name: shipped course name or course file path.
-        law: ``hrbr_fuzzy`` or ``pure_pursuit``.
+        law: a registered law (``hrbr-nav laws``).
         model: ``kinematic`` or ``dynamic``.
         speed_mps: commanded speed [m/s]; the course's speed if None.
-        max_angular_velocity: ω saturation [rad/s].
-        lookahead_distance: pure pursuit lookahead [m].
-        far_point_k: far point factor [1].
-        use_textbook_pure_pursuit: the textbook pure pursuit variant (not the paper's).
-        fis_path: a ``.fis`` file for ``hrbr_fuzzy``; the shipped controller if None.
+        law_values: the law's parameters that differ from its defaults (and from the
+            parameter file), as ``(name, value)`` pairs; checked against the law's schema.
+        law_params_file: a law-parameter YAML whose values come before ``law_values``.
         control_rate_hz: control rate [Hz].
         delay_s: command delay [s]; the vehicle config's if None.
         vehicle_config: vehicle config file; the shipped one if None.
@@ -52,11 +53,8 @@ class RunSpec:
     law: str
     model: str = 'kinematic'
     speed_mps: float | None = None
-    max_angular_velocity: float = 4.0
-    lookahead_distance: float = 0.5
-    far_point_k: float = 0.95
-    use_textbook_pure_pursuit: bool = False
-    fis_path: str | None = None
+    law_values: tuple[tuple[str, ParamValue], ...] = ()
+    law_params_file: str | None = None
     control_rate_hz: float = 50.0
     delay_s: float | None = None
     vehicle_config: str | None = None
@@ -65,6 +63,11 @@ class RunSpec:
     start_pose: tuple[float, float, float] | None = None
     speed_ramp_time_s: float = 0.0
     speed_ramp_distance_m: float = 0.0
+
+    def __post_init__(self) -> None:
+        definition = get_law(self.law)
+        for name, _ in self.law_values:
+            definition.spec(name)
 
     def with_field_options(
         self,
@@ -83,19 +86,44 @@ class RunSpec:
             speed_ramp_distance_m=speed_ramp_distance_m,
         )
 
+    def with_law_values(self, **values: ParamValue) -> RunSpec:
+        """Return a copy with the law parameters ``values`` set (over the existing ones)."""
+        merged = {**dict(self.law_values), **values}
+        return replace(self, law_values=tuple(merged.items()))
+
+    def law_params(self, speed_mps: float = 2.0) -> LawParams:
+        """Return the law's complete record at ``speed_mps``: defaults, the file, the values.
+
+        Raises:
+            InputError: the parameter file is unusable, or a value is refused (naming it).
+        """
+        return resolve_law_params(
+            self.law, dict(self.law_values), self.law_params_file, speed_mps=speed_mps
+        )
+
+    def law_value(self, name: str) -> ParamValue:
+        """Return the value of law parameter ``name`` in this run.
+
+        A parameter of another law gives that parameter's default (tables keep one column
+        set whatever the law).
+        """
+        if any(spec.name == name for spec in get_law(self.law).full_schema):
+            return self.law_params().values[name]
+        return next(spec.default for spec in all_law_specs() if spec.name == name)
+
     @classmethod
     def from_args(cls, args: argparse.Namespace) -> RunSpec:
         """Build a spec from the options of ``add_law_arguments``/``add_model_arguments``."""
+        from hrbr_fuzzy_nav.commands.law_options import law_values_from_args  # noqa: PLC0415 - CLI only
+
+        choice = law_values_from_args(args)
         return cls(
             course_name=str(args.course),
-            law=args.law,
+            law=choice.law,
             model=args.model,
             speed_mps=args.speed,
-            max_angular_velocity=args.max_angular_velocity,
-            lookahead_distance=args.lookahead_distance,
-            far_point_k=args.far_point_k,
-            use_textbook_pure_pursuit=args.textbook_pure_pursuit,
-            fis_path=None if args.fis is None else str(args.fis),
+            law_values=tuple(choice.values.items()),
+            law_params_file=None if choice.params_file is None else str(choice.params_file),
             control_rate_hz=args.rate,
             delay_s=args.delay,
             vehicle_config=None if args.vehicle_config is None else str(args.vehicle_config),
@@ -120,8 +148,8 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         CourseError: also when the course's speed is out of range.
         SimConfigError: a vehicle parameter is invalid.
     """
-    from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415 - keeps imports light
     from hrbr_fuzzy_nav.control.ramp import SpeedRamp  # noqa: PLC0415
+    from hrbr_fuzzy_nav.control.registry import make_law  # noqa: PLC0415 - keeps imports light
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415
         place_course,
@@ -133,14 +161,8 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
 
     course = load_course(spec.course_name)
     speed_mps = resolve_speed(spec.speed_mps, course=course)
-    params = LawParams(
-        linear_velocity=speed_mps,
-        max_angular_velocity=spec.max_angular_velocity,
-        lookahead_distance=spec.lookahead_distance,
-        far_point_k=spec.far_point_k,
-        use_textbook_pure_pursuit=spec.use_textbook_pure_pursuit,
-    )
-    law = make_law(spec.law, params, fis_path=spec.fis_path)
+    params = spec.law_params(speed_mps)
+    law = make_law(params)
     ramp = SpeedRamp.from_settings(
         ramp_time_s=spec.speed_ramp_time_s,
         ramp_distance_m=spec.speed_ramp_distance_m,
@@ -164,8 +186,8 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
             law,
             vehicle,
             speed_mps=speed_mps,
-            max_angular_velocity=spec.max_angular_velocity,
-            far_point_k=spec.far_point_k,
+            max_angular_velocity=params.max_angular_velocity,
+            far_point_k=params.far_point_k,
             control_rate_hz=spec.control_rate_hz,
             max_time_s=limit_s,
             on_progress=on_progress,

@@ -16,21 +16,29 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.control.registry import make_law
 from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.metrics import CommandLog, Score, Trajectory, score
-from hrbr_fuzzy_nav.types import Pose2D
+from hrbr_fuzzy_nav.types import Command, Pose2D
 
 if TYPE_CHECKING:
     from collections.abc import Callable
     from pathlib import Path
 
-    from hrbr_fuzzy_nav.control.base import PathTracker
+    from hrbr_fuzzy_nav.control.base import LawParams, PathTracker
     from hrbr_fuzzy_nav.control.ramp import SpeedRamp
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.base import VehicleModel
 
-__all__ = ['TRACE_COLUMNS', 'RunResult', 'default_max_time_s', 'run_course', 'write_trace_csv']
+__all__ = [
+    'TRACE_COLUMNS',
+    'RunResult',
+    'default_max_time_s',
+    'run_course',
+    'run_law',
+    'write_trace_csv',
+]
 
 TRACE_COLUMNS: tuple[str, ...] = (
     't_s',
@@ -144,7 +152,11 @@ def run_course(
     wall_start = time.perf_counter()
     for step in range(max_steps + 1):
         t_s = step * period_s
-        command = law.step(Pose2D(state.x_m, state.y_m, state.yaw_rad), t_s)
+        command = law.step(
+            Pose2D(state.x_m, state.y_m, state.yaw_rad),
+            t_s,
+            Command(state.v_mps, state.omega_radps),
+        )
         if ramp is not None:
             command = ramp.apply(command, t_s)
         diag = law.diagnostics
@@ -190,6 +202,36 @@ def run_course(
         score=run_score,
         sim_time_s=float(trace[-1, 0]),
         wall_time_s=wall_time_s,
+    )
+
+
+def run_law(
+    course: Course,
+    params: LawParams,
+    vehicle: VehicleModel,
+    *,
+    control_rate_hz: float = 50.0,
+    max_time_s: float | None = None,
+    on_progress: Callable[[float], None] | None = None,
+    start: Pose2D | None = None,
+    ramp: SpeedRamp | None = None,
+) -> RunResult:
+    """Build the law of ``params`` and drive ``course`` with it (:func:`run_course`).
+
+    The run's speed, ω limit and far-point factor (for the score) are the record's.
+    """
+    return run_course(
+        course,
+        make_law(params),
+        vehicle,
+        speed_mps=params.linear_velocity,
+        max_angular_velocity=params.max_angular_velocity,
+        far_point_k=params.far_point_k,
+        control_rate_hz=control_rate_hz,
+        max_time_s=max_time_s,
+        on_progress=on_progress,
+        start=start,
+        ramp=ramp,
     )
 
 

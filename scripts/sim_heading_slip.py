@@ -28,10 +28,9 @@ import math
 
 import numpy as np
 
-from hrbr_fuzzy_nav.control.laws import make_law
+from hrbr_fuzzy_nav.control.registry import law_params, make_law
 from hrbr_fuzzy_nav.evaluation.replay import read_bag
-from hrbr_fuzzy_nav.params import LawParams
-from hrbr_fuzzy_nav.runner import run_course
+from hrbr_fuzzy_nav.runner import run_law
 from hrbr_fuzzy_nav.types import FloatArray, Pose2D
 from sim_jackal.calibration.runs import RealRun, load_runs
 from sim_jackal.dynamic.jackal import DynamicJackal
@@ -52,8 +51,8 @@ def solve_heading_offset(
 ) -> tuple[FloatArray, float]:
     """β per pose and the replay's RMS ω residual with β = 0 (module docstring)."""
     direction = travel_direction(x_m, y_m)
-    params = LawParams(linear_velocity=run.speed_mps)
-    plain = make_law(run.law, params)
+    params = law_params(run.law, speed_mps=run.speed_mps)
+    plain = make_law(params)
     plain.reset(run.course.waypoints)
     replayed = np.array(
         [
@@ -61,7 +60,7 @@ def solve_heading_offset(
             for x, y, h in zip(x_m, y_m, direction, strict=True)
         ]
     )
-    law = make_law(run.law, params)
+    law = make_law(params)
     law.reset(run.course.waypoints)
     beta = np.zeros(x_m.size)
     for i, (x, y, h) in enumerate(zip(x_m, y_m, direction, strict=True)):
@@ -128,14 +127,10 @@ def model_run(run: RealRun, config: str) -> dict[str, object]:
         def state(self) -> object:
             return vehicle.state
 
-    law_params = LawParams(linear_velocity=run.speed_mps)
-    result = run_course(
+    result = run_law(
         replace(run.course, start=run.start),
-        make_law(run.law, law_params),
+        law_params(run.law, speed_mps=run.speed_mps),
         Recorder(),  # type: ignore[arg-type]
-        speed_mps=run.speed_mps,
-        max_angular_velocity=law_params.max_angular_velocity,
-        far_point_k=law_params.far_point_k,
     )
     x, y, yaw = (result.column(name)[::2] for name in ('x_m', 'y_m', 'yaw_rad'))
     omega = result.column('omega_cmd')[::2]

@@ -79,9 +79,9 @@ def test_launch_file_arguments_are_declared_and_parameters_exist() -> None:
     """
     import ast
 
-    from hrbr_fuzzy_nav.control.settings import CONTROLLER_SETTINGS_SCHEMA, FIELD_SETTINGS_SCHEMA
-    from hrbr_fuzzy_nav.ros.evaluator_node import EVALUATOR_SETTINGS_SCHEMA
-    from sim_jackal.ros.sim_node import SIM_SETTINGS_SCHEMA
+    from hrbr_fuzzy_nav.control.settings import controller_settings_schema
+    from hrbr_fuzzy_nav.evaluation.settings import EVALUATOR_SETTINGS_SCHEMA
+    from sim_jackal.settings import SIM_SETTINGS_SCHEMA
 
     text = (ROOT / 'launch' / 'sim_closed_loop.launch.py').read_text(encoding='utf-8')
     tree = ast.parse(text)
@@ -104,7 +104,7 @@ def test_launch_file_arguments_are_declared_and_parameters_exist() -> None:
     used |= {'initial_x', 'initial_y', 'initial_yaw'}  # read in a comprehension over names
     assert used <= declared, used - declared
     schemas = {
-        'hrbr_controller': {s.name for s in (*CONTROLLER_SETTINGS_SCHEMA, *FIELD_SETTINGS_SCHEMA)},
+        'hrbr_controller': {s.name for s in controller_settings_schema()},
         'hrbr_evaluator': {s.name for s in EVALUATOR_SETTINGS_SCHEMA},
         'jackal_sim': {s.name for s in SIM_SETTINGS_SCHEMA},
     }

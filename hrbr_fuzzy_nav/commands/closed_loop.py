@@ -10,6 +10,7 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_choices_from_args
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
 from hrbr_fuzzy_nav.commands.run import (
     DEFAULT_COURSE,
@@ -17,8 +18,8 @@ from hrbr_fuzzy_nav.commands.run import (
     default_delays_text,
     start_pose_argument,
 )
+from hrbr_fuzzy_nav.control.registry import make_law
 from hrbr_fuzzy_nav.errors import InputError
-from hrbr_fuzzy_nav.params import LAW_NAMES
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -44,13 +45,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=DEFAULT_COURSE,
         help=f'shipped course name or course YAML path (default {DEFAULT_COURSE})',
     )
-    parser.add_argument(
-        '--law',
-        choices=LAW_NAMES,
-        nargs='+',
-        default=['hrbr_fuzzy'],
-        help='one or more laws, run one after the other (default hrbr_fuzzy)',
-    )
+    add_law_options(parser, multiple=True, option='--law', default_laws=('hrbr_fuzzy',))
     parser.add_argument(
         '--model',
         choices=('dynamic', 'kinematic'),
@@ -109,12 +104,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     parser.add_argument('--timeout', type=float, default=1800.0, help='wall-clock limit [s]')
     add_anchoring_arguments(parser)
-    parser.add_argument(
-        '--fis',
-        type=Path,
-        default=None,
-        help=".fis for hrbr_fuzzy (the controller's fis_file; default: the shipped one)",
-    )
     parser.set_defaults(handler=closed_loop_command)
 
 
@@ -146,10 +135,9 @@ def check_arguments(args: argparse.Namespace) -> None:
     if args.out is not None:
         check_output_dir(args.out, '--out')
     start_pose_argument(args)
-    if args.fis is not None:
-        from hrbr_fuzzy_nav.control.fuzzy import read_fis  # noqa: PLC0415
-
-        read_fis(args.fis)  # a bad file exits 2 here, before any process starts
+    for choice in law_choices_from_args(args):
+        # The complete record and a law object: a bad file (.fis) exits 2 before any process.
+        make_law(choice.record())
     if args.vehicle_config is not None:
         from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415 - checks the file up front
 
@@ -163,7 +151,8 @@ def closed_loop_command(args: argparse.Namespace) -> int:
     check_arguments(args)
     if args.plot is not None:
         check_output_file(args.plot, '--plot', make_parents=True)
-    laws: list[str] = list(dict.fromkeys(args.law))
+    choices = {choice.law: choice for choice in law_choices_from_args(args)}
+    laws: list[str] = list(choices)
     out = args.out
     if out is None:
         stamp = datetime.datetime.now(tz=datetime.timezone.utc).strftime('%Y%m%dT%H%M%S')
@@ -179,6 +168,8 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             real_time_factor=0.0 if args.rate is None else args.rate,
             domain_id=args.domain_id,
             speed_mps=args.speed,
+            law_values=choices[law].values,
+            law_params_file=choices[law].params_file,
             delay_s=args.delay,
             vehicle_config=args.vehicle_config,
             timeout_s=args.timeout,
@@ -186,11 +177,6 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             log=None if args.json else sys.stderr,
             course_frame=args.course_frame,
             start_pose=start_pose_argument(args),
-            extra_parameters=(
-                {'hrbr_controller': {'fis_file': str(args.fis.resolve())}}
-                if args.fis is not None and law == 'hrbr_fuzzy'
-                else None
-            ),
         )
         results.append(result)
         if args.json:

@@ -15,9 +15,14 @@ import os
 from pathlib import Path
 import sys
 
+from hrbr_fuzzy_nav.commands.law_options import (
+    add_law_options,
+    law_choices_from_args,
+    law_option_name,
+)
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.control.registry import all_law_specs, make_law
 from hrbr_fuzzy_nav.errors import InputError
-from hrbr_fuzzy_nav.params import LAW_NAMES
 
 __all__ = ['compare_command', 'register']
 
@@ -26,7 +31,10 @@ MODEL_NAMES = ('kinematic', 'dynamic')
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``compare`` to the ``hrbr-nav`` parser."""
-    from hrbr_fuzzy_nav.comparison import DEFAULT_COURSES  # noqa: PLC0415 - light (no numpy work)
+    from hrbr_fuzzy_nav.comparison import (  # noqa: PLC0415 - light (no numpy work)
+        DEFAULT_COURSES,
+        DEFAULT_LAWS,
+    )
 
     parser = subparsers.add_parser(
         'compare',
@@ -44,14 +52,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar='COURSE',
         help="shipped course names or course files (default: the paper's three courses)",
     )
-    parser.add_argument(
-        '--laws',
-        nargs='+',
-        choices=LAW_NAMES,
-        default=list(LAW_NAMES),
-        metavar='LAW',
-        help=f'control laws, of {", ".join(LAW_NAMES)} (default: both)',
-    )
+    add_law_options(parser, multiple=True, option='--laws', default_laws=DEFAULT_LAWS)
     parser.add_argument(
         '--model',
         choices=MODEL_NAMES,
@@ -82,13 +83,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=None,
         metavar='ADDRESS',
         help='run on the Dask scheduler at ADDRESS (needs the "cluster" extra)',
-    )
-    parser.add_argument(
-        '--fis',
-        type=Path,
-        default=None,
-        help='.fis for the hrbr_fuzzy runs, e.g. config/fuzzy/hrbr_tuned.fis (default: the '
-        'shipped controller); the tables and the report name it',
     )
     parser.add_argument(
         '--quick', action='store_true', help='kinematic model and two points per sweep (tests)'
@@ -128,22 +122,26 @@ def compare_command(args: argparse.Namespace) -> int:
     if args.delay is not None and not (math.isfinite(args.delay) and args.delay >= 0.0):
         msg = f'--delay: must be a finite number >= 0, got {args.delay}'
         raise InputError(msg)
-    if args.fis is not None:
-        _check_fis(args.fis)
+    choices = law_choices_from_args(args)
+    for choice in choices:  # a bad value or file exits 2 here, before any run
+        make_law(choice.record())
     check_output_dir(args.out, '--out')
     if args.docs is not None:
         check_output_file(args.docs, '--docs', make_parents=True)
     model = args.model or ('kinematic' if args.quick else 'dynamic')
     settings = CompareSettings(
         courses=tuple(str(c) for c in args.courses),
-        laws=tuple(dict.fromkeys(args.laws)),
+        laws=tuple(choice.law for choice in choices),
         model=model,
         control_rate_hz=args.rate,
         delay_s=args.delay,
         quick=args.quick,
         sweeps=not args.no_sweeps,
         variants=args.variants or args.docs is not None,
-        fis_path=None if args.fis is None else str(args.fis),
+        law_values=tuple((c.law, tuple(c.values.items())) for c in choices if c.values),
+        law_params_files=tuple(
+            (c.law, str(c.params_file)) for c in choices if c.params_file is not None
+        ),
     )
     executor_name = (
         f'dask {args.dask}' if args.dask else f'local processes ({args.jobs or os.cpu_count()})'
@@ -161,32 +159,20 @@ def compare_command(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_fis(path: Path) -> None:
-    """Refuse, before any run, a ``--fis`` the HRBR law cannot use (exit 2).
-
-    Raises:
-        FisError: the file cannot be read or parsed (its own message names it and the line).
-        InputError: it is not a 5-input, 1-output system (the law's five error signals).
-    """
-    from hrbr_fuzzy_nav.control.fuzzy import read_fis  # noqa: PLC0415
-
-    system = read_fis(path)
-    if len(system.inputs) != 5 or len(system.outputs) != 1:  # the five signals, PAPER.md §3
-        msg = (
-            f'{path}: NumInputs/NumOutputs: the HRBR law needs 5 inputs and 1 output, got '
-            f'{len(system.inputs)} and {len(system.outputs)}'
-        )
-        raise InputError(msg)
-
-
 def _command_line(args: argparse.Namespace, model: str) -> str:
     """Return the ``hrbr-nav compare`` command that reproduces this run (for the report)."""
     parts = ['hrbr-nav', 'compare', '--courses', *args.courses, '--laws', *args.laws]
     parts += ['--model', model, '--rate', f'{args.rate:g}']
     if args.delay is not None:
         parts += ['--delay', f'{args.delay:g}']
-    if args.fis is not None:
-        parts += ['--fis', str(args.fis)]
+    for spec in all_law_specs():
+        value = getattr(args, spec.name, None)
+        if value is True:
+            parts.append(law_option_name(spec.name))
+        elif value is not None:
+            parts += [law_option_name(spec.name), str(value)]
+    if args.law_params is not None:
+        parts += ['--law-params', str(args.law_params)]
     if args.quick:
         parts.append('--quick')
     if args.no_sweeps:

@@ -9,9 +9,9 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_choices_from_args
 from hrbr_fuzzy_nav.commands.outputs import check_output_file
 from hrbr_fuzzy_nav.errors import InputError
-from hrbr_fuzzy_nav.params import LAW_NAMES, LAW_PARAM_SCHEMA
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.runner import RunResult
@@ -52,45 +52,19 @@ def default_delays_text() -> str:
 
 
 def add_law_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the law options shared by ``run`` and the commands built on it."""
+    """Add the course, the speed and the law options shared by ``run`` and the commands on it."""
     parser.add_argument(
         '--course',
         default=DEFAULT_COURSE,
         help=f'shipped course name or course YAML path (default {DEFAULT_COURSE})',
     )
-    parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='control law')
     parser.add_argument(
         '--speed',
         type=float,
         default=None,
         help="linear velocity [m/s] (default: the course's speed)",
     )
-    parser.add_argument(
-        '--max-angular-velocity',
-        type=float,
-        default=4.0,
-        help='ω saturation [rad/s] (default 4.0)',
-    )
-    parser.add_argument(
-        '--lookahead-distance',
-        type=float,
-        default=0.5,
-        help='pure pursuit lookahead [m] (default 0.5)',
-    )
-    parser.add_argument(
-        '--far-point-k', type=float, default=0.95, help='far point factor k (default 0.95)'
-    )
-    parser.add_argument(
-        '--fis',
-        type=Path,
-        default=None,
-        help='.fis file for hrbr_fuzzy (default: the shipped controller)',
-    )
-    parser.add_argument(
-        '--textbook-pure-pursuit',
-        action='store_true',
-        help='ω = v·2 sin α / L_d instead of MATLAB (not the paper)',
-    )
+    add_law_options(parser)
 
 
 def add_model_arguments(parser: argparse.ArgumentParser) -> None:
@@ -124,32 +98,16 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-_LAW_OPTIONS = {
-    '--max-angular-velocity': 'max_angular_velocity',
-    '--lookahead-distance': 'lookahead_distance',
-    '--far-point-k': 'far_point_k',
-}
-"""Options of :func:`add_law_arguments` checked against :data:`LAW_PARAM_SCHEMA`."""
-
-
 def check_run_options(args: argparse.Namespace) -> None:
     """Check the numeric options of ``run`` before anything runs, naming each option.
 
-    ``--speed`` is checked with the course by :func:`~hrbr_fuzzy_nav.params.resolve_speed`.
+    ``--speed`` is checked with the course by :func:`~hrbr_fuzzy_nav.params.resolve_speed`;
+    the law options by :func:`~hrbr_fuzzy_nav.commands.law_options.law_choices_from_args`.
 
     Raises:
         InputError: ``error: --rate: must be a finite number > 0, got 0.0`` and the like.
     """
-    specs = {spec.name: spec for spec in LAW_PARAM_SCHEMA}
-    for option, name in _LAW_OPTIONS.items():
-        spec, value = specs[name], getattr(args, name)
-        if not (math.isfinite(value) and spec.min_value <= value <= spec.max_value):
-            unit = '' if spec.unit == '1' else f' {spec.unit}'
-            msg = (
-                f'{option}: must be a finite number in [{spec.min_value:g}, '
-                f'{spec.max_value:g}]{unit}, got {value!r}'
-            )
-            raise InputError(msg)
+    law_choices_from_args(args)
     for option, value, low_ok in (
         ('--rate', args.rate, False),
         ('--delay', args.delay, True),

@@ -10,9 +10,9 @@ from pathlib import Path
 import shlex
 import sys
 
+from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_values_from_args
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir
 from hrbr_fuzzy_nav.errors import InputError
-from hrbr_fuzzy_nav.params import LAW_NAMES
 
 __all__ = ['register']
 
@@ -29,14 +29,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
             '(kinematic model, batched runs).'
         ),
     )
-    parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='law')
     parser.add_argument('--courses', nargs='+', required=True, help='courses (or random:SEED)')
     parser.add_argument('--samples', type=int, default=64, help='Sobol N or Morris trajectories')
     parser.add_argument('--method', choices=('sobol', 'morris'), default='sobol')
     parser.add_argument('--vehicle-config', type=Path, default=None, help='kinematic preset YAML')
-    parser.add_argument('--fis', type=Path, default=None, help='.fis (default: the shipped one)')
     parser.add_argument('--seed', type=int, default=0, help='seed (>= 0)')
     parser.add_argument('-o', '--out', type=Path, required=True, help='output folder')
+    add_law_options(parser)  # the law and the record its factors move around
     parser.set_defaults(handler=sensitivity_command)
 
 
@@ -49,8 +48,9 @@ def sensitivity_command(args: argparse.Namespace) -> int:
     if args.seed < 0:
         msg = f'--seed: must be >= 0, got {args.seed}'
         raise InputError(msg)
+    choice = law_values_from_args(args)
+    base = choice.record()
     from hrbr_fuzzy_nav.commands.tune import load_course_spec, load_presets  # noqa: PLC0415
-    from hrbr_fuzzy_nav.control.fuzzy import load_shipped_controller, read_fis  # noqa: PLC0415
     from hrbr_fuzzy_nav.tuning.sensitivity import (  # noqa: PLC0415
         format_sensitivity,
         run_sensitivity,
@@ -59,12 +59,10 @@ def sensitivity_command(args: argparse.Namespace) -> int:
 
     courses = [load_course_spec(c) for c in args.courses]
     preset, _ = load_presets(args.vehicle_config, None)
-    system = read_fis(args.fis) if args.fis is not None else load_shipped_controller()
     result = run_sensitivity(
-        law=args.law,
+        base=base,
         courses=courses,
         preset=preset,
-        system=system,
         samples=args.samples,
         seed=args.seed,
         method=args.method,

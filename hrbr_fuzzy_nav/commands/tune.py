@@ -12,11 +12,14 @@ import shlex
 import sys
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_values_from_args
 from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.control.registry import get_law, law_params_yaml
 from hrbr_fuzzy_nav.errors import InputError
-from hrbr_fuzzy_nav.params import LAW_NAMES
 
 if TYPE_CHECKING:
+    from hrbr_fuzzy_nav.control.base import LawParams
+    from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
     from hrbr_fuzzy_nav.geometry.course import Course
     from sim_jackal.dynamic.params import JackalParams
     from sim_jackal.kinematic import KinematicParams
@@ -75,7 +78,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         ),
     )
     parser.add_argument('--courses', nargs='+', required=True, help='training courses')
-    parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='law to tune')
     parser.add_argument(
         '--model', choices=('kinematic', 'dynamic'), default='kinematic', help='tuning model'
     )
@@ -98,9 +100,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument('--report', type=Path, default=None, help='report folder')
     parser.add_argument('--dask', default=None, help='Dask scheduler address')
     parser.add_argument(
-        '--fis', type=Path, default=None, help='starting .fis (default: the shipped one)'
-    )
-    parser.add_argument(
         '--variants', type=int, choices=(1, 2, 3), default=2, help='plant variants (default 2)'
     )
     parser.add_argument(
@@ -122,14 +121,22 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--no-dynamic-report', action='store_true', help='skip the dynamic rows of the report'
     )
     parser.add_argument('--overwrite', action='store_true', help='replace an existing OUT file')
+    add_law_options(parser)  # the law tuned and its starting record (--fis: the starting .fis)
     parser.set_defaults(handler=tune_command)
 
 
-def _check(args: argparse.Namespace) -> None:
+def _check(args: argparse.Namespace) -> LawParams:
+    """Check the options and return the starting record of the law tuned."""
+    choice = law_values_from_args(args)
+    base = choice.record()
     suffix = args.output.suffix.lower()
-    wanted = '.fis' if args.law == 'hrbr_fuzzy' else '.yaml'
-    if suffix != wanted:
-        msg = f'{args.output}: -o: {args.law} writes a {wanted} file, got {suffix or "no suffix"}'
+    has_fis = any(spec.name == 'fis_file' for spec in get_law(choice.law).full_schema)
+    wanted = ('.fis', '.yaml') if has_fis else ('.yaml',)
+    if suffix not in wanted:
+        msg = (
+            f'{args.output}: -o: {args.law} writes a {" or ".join(wanted)} file, got '
+            f'{suffix or "no suffix"}'
+        )
         raise InputError(msg)
     if args.output.exists() and not args.overwrite:
         msg = f'{args.output}: -o: exists (use --overwrite to replace it)'
@@ -146,24 +153,19 @@ def _check(args: argparse.Namespace) -> None:
     if not 0.0 < args.sigma0 <= 1.0:
         msg = f'--sigma0: must be in (0, 1], got {args.sigma0}'
         raise InputError(msg)
+    return base
 
 
 def tune_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav tune``."""
-    _check(args)
-    from contextlib import nullcontext  # noqa: PLC0415
+    base = _check(args)
+    from contextlib import nullcontext  # noqa: PLC0415 - the tuning stack loads after parsing
 
-    from hrbr_fuzzy_nav.comparison.execute import dask_executor  # noqa: PLC0415
-    from hrbr_fuzzy_nav.control.fuzzy import (  # noqa: PLC0415
-        load_shipped_controller,
-        read_fis,
-        write_fis,
-    )
-    from hrbr_fuzzy_nav.errors import ParamError  # noqa: PLC0415
-    from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, tune  # noqa: PLC0415
-    from hrbr_fuzzy_nav.tuning.objective import plant_variants  # noqa: PLC0415
-    from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415
-        LawSetting,
+    from hrbr_fuzzy_nav.comparison.execute import dask_executor  # noqa: PLC0415 - idem
+    from hrbr_fuzzy_nav.errors import ParamError  # noqa: PLC0415 - idem
+    from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, tune  # noqa: PLC0415 - idem
+    from hrbr_fuzzy_nav.tuning.objective import plant_variants  # noqa: PLC0415 - idem
+    from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415 - idem
         evaluate_before_after,
         write_report,
     )
@@ -171,10 +173,9 @@ def tune_command(args: argparse.Namespace) -> int:
     courses = tuple(load_course_spec(c) for c in args.courses)
     holdout = tuple(load_course_spec(c) for c in args.holdout)
     kinematic, dynamic = load_presets(args.vehicle_config, args.dynamic_config)
-    system = read_fis(args.fis) if args.fis is not None else load_shipped_controller()
     try:
         problem = TuneProblem(
-            law=args.law,
+            base=base,
             courses=courses,
             model=args.model,
             kinematic=kinematic,
@@ -182,7 +183,6 @@ def tune_command(args: argparse.Namespace) -> int:
             variants=plant_variants(
                 args.variants, delay_spread_s=args.delay_spread, speed_spread=args.speed_spread
             ),
-            system=system if args.law == 'hrbr_fuzzy' else None,
             tune_far_point=args.tune_far_point,
             budget=args.budget,
             seed=args.seed,
@@ -202,34 +202,15 @@ def tune_command(args: argparse.Namespace) -> int:
     except ParamError as err:
         raise InputError(str(err)) from None
     args.output.parent.mkdir(parents=True, exist_ok=True)
-    if args.law == 'hrbr_fuzzy':
-        assert result.system is not None  # noqa: S101 - the fuzzy law gives a system
-        from dataclasses import replace  # noqa: PLC0415
-
-        tuned = replace(result.system, name=f'{system.name}_tuned')
-        write_fis(tuned, args.output, overwrite=True)
-    else:
-        args.output.write_text(
-            f'# hrbr-nav tune: pure pursuit lookahead tuned with CMA-ES\n'
-            f'# command: {shlex.join(sys.argv)}\n'
-            f'lookahead_distance: {result.lookahead_distance:.6f}\n',
-            encoding='utf-8',
-        )
+    _write_tuned(args.output, result.params, result.system, command=shlex.join(sys.argv))
     print(
         f'tuned {args.law}: cost {result.cost_nominal:.4f} -> {result.cost_best:.4f} in '
         f'{result.runs} runs, {result.wall_time_s:.1f} s; wrote {args.output}'
     )
     if args.report is not None:
-        before = LawSetting(system=system if args.law == 'hrbr_fuzzy' else None)
-        after = LawSetting(
-            system=result.system,
-            far_point_k=result.far_point_k,
-            lookahead_distance=result.lookahead_distance,
-        )
         rows = evaluate_before_after(
-            args.law,
-            before,
-            after,
+            base,
+            result.params,
             [(c, 'training') for c in courses] + [(c, 'hold-out') for c in holdout],
             kinematic=kinematic,
             dynamic=None if args.no_dynamic_report else dynamic,
@@ -239,7 +220,7 @@ def tune_command(args: argparse.Namespace) -> int:
             law=args.law,
             result=result,
             rows=rows,
-            before=system if args.law == 'hrbr_fuzzy' else None,
+            before=_starting_system(base),
             command=shlex.join(['hrbr-nav', *sys.argv[1:]]),
             settings={
                 'training courses': ' '.join(args.courses),
@@ -257,3 +238,35 @@ def tune_command(args: argparse.Namespace) -> int:
         )
         print(f'report: {args.report / "report.md"}')
     return 0
+
+
+def _starting_system(base: LawParams) -> FuzzySystem | None:
+    """The starting fuzzy system of a law with a ``.fis`` (the membership figure), else None."""
+    if not any(spec.name == 'fis_file' for spec in get_law(base.law).full_schema):
+        return None
+    from hrbr_fuzzy_nav.laws.hrbr_fuzzy import fuzzy_system  # noqa: PLC0415 - fuzzy law only
+
+    return fuzzy_system(base)
+
+
+def _write_tuned(
+    output: Path, params: LawParams, system: FuzzySystem | None, *, command: str
+) -> None:
+    """Write the tuned law: a ``.fis``, or a law-parameter YAML (with its ``.fis`` beside it).
+
+    The YAML holds the values that differ from the law's defaults and is what
+    ``--law-params`` and the controller's ``law_params_file`` read.
+    """
+    from dataclasses import replace  # noqa: PLC0415 - writing only
+
+    from hrbr_fuzzy_nav.control.fuzzy import write_fis  # noqa: PLC0415 - writing only
+
+    header = f'hrbr-nav tune: {params.law} tuned with CMA-ES\ncommand: {command}'
+    if system is not None:
+        fis_path = output if output.suffix.lower() == '.fis' else output.with_suffix('.fis')
+        tuned = replace(system, name=f'{system.name.removesuffix("_tuned")}_tuned')
+        write_fis(tuned, fis_path, overwrite=True)
+        if fis_path == output:
+            return
+        params = params.with_values(fis_file=fis_path.name)
+    output.write_text(law_params_yaml(params, header=header, only_changed=True), encoding='utf-8')

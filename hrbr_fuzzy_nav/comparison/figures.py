@@ -94,12 +94,14 @@ def write_figures(
 
     def group_runs(group: str, label: str) -> list[PlotRun]:
         return [
-            result_plot_run(r, label=label.format(spec=j.spec, rmse=r.score.rmse_m))
+            result_plot_run(
+                r, label=label.format(**j.spec.law_params().values, rmse=r.score.rmse_m)
+            )
             for j, r in pairs
             if j.group == group
         ]
 
-    k_runs = group_runs('k_sweep', 'k = {spec.far_point_k:g}')
+    k_runs = group_runs('k_sweep', 'k = {far_point_k:g}')
     if k_runs:
         plot_sweep(
             load_course(K_SWEEP_COURSE),
@@ -110,7 +112,7 @@ def write_figures(
         )
         figures['k_sweep'] = 'k_sweep.png'
     lookahead_runs = group_runs(
-        'lookahead_sweep', 'L = {spec.lookahead_distance:.2f} m (√MSE {rmse:.3f} m)'
+        'lookahead_sweep', 'L = {lookahead_distance:.2f} m (√MSE {rmse:.3f} m)'
     )
     if lookahead_runs:
         plot_sweep(
@@ -121,7 +123,7 @@ def write_figures(
             dpi=FIGURE_DPI,
         )
         figures['lookahead_sweep'] = 'lookahead_sweep.png'
-    step_runs = group_runs('step', 'L = {spec.lookahead_distance:.2f} m')
+    step_runs = group_runs('step', 'L = {lookahead_distance:.2f} m')
     if step_runs:
         plot_angular_velocities(
             step_runs,

@@ -10,12 +10,17 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.control.registry import get_law
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.experiment import RunSpec
 from hrbr_fuzzy_nav.paper import FAR_POINT_K_VALUES, LOOKAHEAD_SWEEP_SQRT_MSE_M
+
+if TYPE_CHECKING:
+    from hrbr_fuzzy_nav.schema import ParamValue
 
 __all__ = [
     'BASELINE_LAW',
@@ -95,10 +100,12 @@ class Variant:
                 spec.control_rate_hz if self.control_rate_hz is None else self.control_rate_hz
             ),
             delay_s=spec.delay_s if self.delay_s is None else self.delay_s,
-            max_angular_velocity=(
-                spec.max_angular_velocity
+            law_values=(
+                spec.law_values
                 if self.max_angular_velocity is None
-                else self.max_angular_velocity
+                else spec.with_law_values(
+                    max_angular_velocity=self.max_angular_velocity
+                ).law_values
             ),
             speed_ramp_distance_m=spec.speed_ramp_distance_m + self.speed_ramp_distance_m,
         )
@@ -175,8 +182,10 @@ class CompareSettings:
         quick: fewer sweep points (tests).
         sweeps: run the Fig. 4/6/7 sweeps.
         variants: also run :data:`VARIANTS` on every course × law.
-        fis_path: a ``.fis`` for every ``hrbr_fuzzy`` run (table, k sweep, variants), as the
-            user named it; the shipped controller if None.
+        law_values: per law, the parameters given on the command line (``--fis``,
+            ``--lookahead-distance``, ...) as ``(law, ((name, value), ...))`` pairs; used by
+            every run of that law (table, sweeps, variants), the swept parameter excepted.
+        law_params_files: per law, a law-parameter YAML (``--law-params``), ``(law, path)``.
     """
 
     courses: tuple[str, ...] = DEFAULT_COURSES
@@ -187,23 +196,39 @@ class CompareSettings:
     quick: bool = False
     sweeps: bool = True
     variants: bool = False
-    fis_path: str | None = None
+    law_values: tuple[tuple[str, tuple[tuple[str, ParamValue], ...]], ...] = ()
+    law_params_files: tuple[tuple[str, str], ...] = ()
 
     def base_spec(self, course_name: str, law: str) -> RunSpec:
         """Return the spec of one course × law run with these settings."""
-        fis = (
-            str(Path(self.fis_path).resolve())
-            if self.fis_path is not None and law == FUZZY_LAW
-            else None
-        )
+        values = dict(dict(self.law_values).get(law, ()))
+        definition = get_law(law)
+        for spec in definition.full_schema:  # a run may execute in another folder (Dask)
+            value = values.get(spec.name)
+            if spec.path and isinstance(value, str) and value:
+                values[spec.name] = str(Path(value).resolve())
+        params_file = dict(self.law_params_files).get(law)
         return RunSpec(
             course_name=course_name,
             law=law,
             model=self.model,
             control_rate_hz=self.control_rate_hz,
             delay_s=self.delay_s,
-            fis_path=fis,
+            law_values=tuple(values.items()),
+            law_params_file=None if params_file is None else str(Path(params_file).resolve()),
         )
+
+    @property
+    def fis_path(self) -> str | None:
+        """The ``.fis`` of the ``hrbr_fuzzy`` runs as the user named it; None = shipped."""
+        named = dict(dict(self.law_values).get(FUZZY_LAW, ())).get('fis_file')
+        if isinstance(named, str) and named:
+            return named
+        params_file = dict(self.law_params_files).get(FUZZY_LAW)
+        if params_file is not None:
+            value = self.base_spec('', FUZZY_LAW).law_value('fis_file')
+            return str(value) if value else None
+        return None
 
     @property
     def fis_label(self) -> str:
@@ -315,15 +340,18 @@ def plan_jobs(settings: CompareSettings, *, work_dir: Path | None = None) -> lis
     ]
     if settings.sweeps:
         jobs += [
-            Job('k_sweep', replace(settings.base_spec(K_SWEEP_COURSE, FUZZY_LAW), far_point_k=k))
+            Job(
+                'k_sweep',
+                settings.base_spec(K_SWEEP_COURSE, FUZZY_LAW).with_law_values(far_point_k=k),
+            )
             for k in settings.k_values
         ]
         for group, course in (('lookahead_sweep', LOOKAHEAD_SWEEP_COURSE), ('step', STEP_COURSE)):
             jobs += [
                 Job(
                     group,
-                    replace(
-                        settings.base_spec(course, BASELINE_LAW), lookahead_distance=lookahead
+                    settings.base_spec(course, BASELINE_LAW).with_law_values(
+                        lookahead_distance=lookahead
                     ),
                 )
                 for lookahead in settings.lookaheads_m

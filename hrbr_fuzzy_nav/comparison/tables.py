@@ -122,8 +122,8 @@ def _rescore_run_up(result: RunResult, job: Job) -> Score:
             linear_vel=result.column('v_cmd')[first:],
             angular_vel=result.column('omega_cmd')[first:],
         ),
-        max_angular_velocity=job.spec.max_angular_velocity,
-        far_point_k=job.spec.far_point_k,
+        max_angular_velocity=float(job.spec.law_value('max_angular_velocity')),
+        far_point_k=float(job.spec.law_value('far_point_k')),
     )
 
 
@@ -135,9 +135,9 @@ def _run_record(job: Job, result: RunResult) -> dict[str, object]:
         'model': job.spec.model,
         'control_rate_hz': job.spec.control_rate_hz,
         'delay_s': job.spec.delay_s,
-        'max_angular_velocity': job.spec.max_angular_velocity,
-        'lookahead_distance': job.spec.lookahead_distance,
-        'far_point_k': job.spec.far_point_k,
+        'max_angular_velocity': job.spec.law_value('max_angular_velocity'),
+        'lookahead_distance': job.spec.law_value('lookahead_distance'),
+        'far_point_k': job.spec.law_value('far_point_k'),
         'metrics': score.to_dict(),
         'max_abs_omega_radps': float(np.max(np.abs(result.column('omega_cmd')))),
         'sim_time_s': result.sim_time_s,
@@ -298,6 +298,7 @@ def build_table(
             'courses': list(settings.courses),
             'laws': list(settings.laws),
             'delay_effective_s': effective_delay_s(settings),
+            'fis_path': settings.fis_path,
             'fis_label': settings.fis_label,
         },
         'executor': executor_name,

@@ -155,6 +155,7 @@ class Supervisor:
         self._abort_reason = ''
         self._ramp_t0_s: float | None = None
         self._pose: Pose2D | None = None
+        self._twist: Command | None = None
         self._stamp_s = -math.inf
         self._received_s = -math.inf
         self._bad_reason = ''
@@ -185,13 +186,21 @@ class Supervisor:
         """Tracking is allowed (autostart, or :meth:`start` since the last :meth:`stop`)."""
         return self._armed
 
-    def odometry(self, pose: Pose2D, *, stamp_s: float, received_s: float) -> bool:
+    def odometry(
+        self,
+        pose: Pose2D,
+        *,
+        stamp_s: float,
+        received_s: float,
+        twist: Command | None = None,
+    ) -> bool:
         """Offer a converted odometry sample; return False if it was ignored (stale stamp).
 
         Args:
             pose: the robot pose from the message.
             stamp_s: the message's header stamp [s].
             received_s: when it arrived, on the clock used for :meth:`decide` [s].
+            twist: the measured forward speed [m/s] and yaw rate [rad/s], handed to the law.
         """
         if not (math.isfinite(pose.x) and math.isfinite(pose.y) and math.isfinite(pose.yaw)):
             self.bad_odometry('odometry pose is not finite', received_s=received_s)
@@ -200,6 +209,7 @@ class Supervisor:
             self.ignored_stamps += 1
             return False
         self._pose = pose
+        self._twist = twist
         self._stamp_s = stamp_s
         self._received_s = received_s
         self._bad_reason = ''
@@ -262,9 +272,10 @@ class Supervisor:
         if self.placed_waypoints is None:
             self._place(pose)
         try:
-            command = self.law.step(pose, stamp_s)
-        except ControlError as err:
-            return Status.STOPPED, f'control law failed: {err}', STOP_COMMAND, None
+            command = self.law.step(pose, stamp_s, self._twist)
+        except Exception as err:
+            kind = '' if isinstance(err, ControlError) else f'{type(err).__name__}: '
+            return Status.STOPPED, f'control law failed: {kind}{err}', STOP_COMMAND, None
         diagnostics = self.law.diagnostics
         if diagnostics.complete:
             self._complete = True

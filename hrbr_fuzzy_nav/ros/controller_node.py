@@ -39,9 +39,9 @@ from std_msgs.msg import Float64MultiArray, Int32MultiArray, String
 from std_srvs.srv import Trigger
 
 from hrbr_fuzzy_nav.control.settings import (
-    CONTROLLER_SETTINGS_SCHEMA,
     ControllerSettings,
     build_controller,
+    controller_settings_schema,
 )
 from hrbr_fuzzy_nav.control.supervisor import STOP_COMMAND, Status
 from hrbr_fuzzy_nav.errors import ControlError, HrbrFuzzyNavError
@@ -55,6 +55,7 @@ from hrbr_fuzzy_nav.ros.conversions import (
 )
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
+from hrbr_fuzzy_nav.types import Command
 
 if TYPE_CHECKING:
     from builtin_interfaces.msg import Time
@@ -64,7 +65,7 @@ if TYPE_CHECKING:
 
     from hrbr_fuzzy_nav.control.base import Diagnostics
     from hrbr_fuzzy_nav.control.supervisor import SupervisorOutput
-    from hrbr_fuzzy_nav.types import Command, Pose2D
+    from hrbr_fuzzy_nav.types import Pose2D
 
 __all__ = ['ControllerNode', 'main']
 
@@ -88,16 +89,15 @@ class ControllerNode(Node):
 
     def __init__(self) -> None:
         super().__init__('hrbr_controller')
-        declare_settings(self, CONTROLLER_SETTINGS_SCHEMA)
+        schema = controller_settings_schema()  # every registered law's parameters too
+        declare_settings(self, schema)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._ros_clock = self.get_clock()
         # One command message, refilled per command (publish sends a copy): no new message
         # objects before each publish (docs/performance.md, the controller's latency).
         self._cmd_msg = Twist()
         self._cmd_stamped_msg = TwistStamped()
-        self.settings = ControllerSettings().with_values(
-            parameter_values(self, CONTROLLER_SETTINGS_SCHEMA)
-        )
+        self.settings = ControllerSettings().with_values(parameter_values(self, schema))
         self.course, self.supervisor = build_controller(self.settings)  # fails fast
         self._pending: tuple[ControllerSettings, object] | None = None
         self.commands_published = 0
@@ -275,7 +275,9 @@ class ControllerNode(Node):
                 self._act(self.supervisor.decide(now_s))
             return
         stamp_s = stamp_to_ns(msg.header.stamp) * 1e-9
-        if not self.supervisor.odometry(pose, stamp_s=stamp_s, received_s=now_s):
+        twist = msg.twist.twist
+        measured = Command(twist.linear.x, twist.angular.z)
+        if not self.supervisor.odometry(pose, stamp_s=stamp_s, received_s=now_s, twist=measured):
             self._log_throttled(
                 'stale_stamp',
                 f'odometry with a stamp at or before the last one ignored '

@@ -36,15 +36,14 @@ from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
-from hrbr_fuzzy_nav.control.settings import SettingSpec
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
+from hrbr_fuzzy_nav.evaluation.settings import EVALUATOR_SETTINGS_SCHEMA
 from hrbr_fuzzy_nav.geometry.placement import (
-    COURSE_FRAMES,
     IDENTITY,
     place_course,
     pose_to_mapping,
 )
-from hrbr_fuzzy_nav.params import MAX_SPEED_MPS, resolve_speed
+from hrbr_fuzzy_nav.params import resolve_speed
 from hrbr_fuzzy_nav.ros.conversions import twist_to_command
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
@@ -54,61 +53,8 @@ if TYPE_CHECKING:
 
     from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
 
-__all__ = ['EVALUATOR_SETTINGS_SCHEMA', 'EvaluatorNode', 'main']
+__all__ = ['EvaluatorNode', 'main']
 
-EVALUATOR_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
-    SettingSpec(
-        'bag_path', '', 'new bag directory; empty = runs/<course>_<law>_<time>', read_only=True
-    ),
-    SettingSpec('course', 'course2_c', 'course to score against (name or path)', read_only=True),
-    SettingSpec('law', '', 'law name, for the record only', read_only=True),
-    SettingSpec(
-        'linear_velocity',
-        0.0,
-        "commanded speed, for the paper CCT [m/s]; 0 = the course file's speed",
-        0.0,
-        MAX_SPEED_MPS,
-        read_only=True,
-    ),
-    SettingSpec(
-        'max_angular_velocity',
-        4.0,
-        'ω limit, for the saturation fraction [rad/s]',
-        0.01,
-        10.0,
-        read_only=True,
-    ),
-    SettingSpec(
-        'far_point_k', 0.95, 'far point factor of the scoring tracker', 0.0, 1.0, read_only=True
-    ),
-    SettingSpec(
-        'time_limit',
-        0.0,
-        'stop after this much odometry time [s]; 0 = no limit',
-        0.0,
-        1e6,
-        read_only=True,
-    ),
-    SettingSpec('odom_topic', 'odometry/filtered', 'odometry topic', read_only=True),
-    SettingSpec('cmd_topic', 'cmd_vel', 'command topic', read_only=True),
-    SettingSpec('cmd_vel_stamped', False, 'the command is TwistStamped', read_only=True),
-    SettingSpec('status_topic', '/hrbr_controller/status', 'controller status', read_only=True),
-    SettingSpec('course_topic', '/hrbr_controller/course', 'controller course', read_only=True),
-    SettingSpec('plot', False, 'draw score.png beside the bag', read_only=True),
-    SettingSpec(
-        'stop_on_complete',
-        True,
-        'stop recording when the status says complete (or aborted)',
-        read_only=True,
-    ),
-    SettingSpec(
-        'course_frame',
-        'odom',
-        "where the course lies: as written, or placed at the start (the controller's placement)",
-        choices=COURSE_FRAMES,
-        read_only=True,
-    ),
-)
 
 LATCHED = QoSProfile(
     depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE

@@ -3,7 +3,7 @@
 Descriptors carry the description, the range (``FloatingPointRange``, which ``ros2 param
 describe`` shows and rclpy enforces for doubles) and ``read_only``. Typing is dynamic so that
 ``-p linear_velocity:=1`` is the number 1.0 rather than a type error, and every value is then
-checked by the pure layer's :func:`~hrbr_fuzzy_nav.control.settings.check_setting`, which
+checked by the pure layer's :func:`~hrbr_fuzzy_nav.schema.check_value`, which
 names the parameter. A bad start-up value raises :class:`~hrbr_fuzzy_nav.errors.ParamError`
 (the node exits 2); cross-field and file checks happen in the node's on-set callback.
 """
@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING, Any
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rclpy.exceptions import ParameterException
 
-from hrbr_fuzzy_nav.control.settings import check_setting
 from hrbr_fuzzy_nav.errors import ParamError
+from hrbr_fuzzy_nav.schema import check_value
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
-    from hrbr_fuzzy_nav.control.settings import SettingSpec
+    from hrbr_fuzzy_nav.schema import ParamSpec
 
 __all__ = ['check_parameters', 'declare_settings', 'parameter_values']
 
@@ -36,7 +36,7 @@ _TYPES = {
 }
 
 
-def declare_settings(node: Node, schema: Iterable[SettingSpec]) -> None:
+def declare_settings(node: Node, schema: Iterable[ParamSpec]) -> None:
     """Declare one parameter per spec, with its range and description, and check its value.
 
     Raises:
@@ -65,10 +65,10 @@ def declare_settings(node: Node, schema: Iterable[SettingSpec]) -> None:
         except ParameterException as err:
             msg = f'parameter {spec.name}: {err}'
             raise ParamError(msg) from None
-        check_setting(spec, value)
+        check_value(spec, value)
 
 
-def check_parameters(parameters: Iterable[Parameter], schema: Iterable[SettingSpec]) -> None:
+def check_parameters(parameters: Iterable[Parameter], schema: Iterable[ParamSpec]) -> None:
     """Check proposed values (an on-set callback's list) against ``schema``.
 
     Raises:
@@ -78,9 +78,9 @@ def check_parameters(parameters: Iterable[Parameter], schema: Iterable[SettingSp
     for parameter in parameters:
         spec = specs.get(parameter.name)
         if spec is not None:
-            check_setting(spec, parameter.value)
+            check_value(spec, parameter.value)
 
 
-def parameter_values(node: Node, schema: Iterable[SettingSpec]) -> dict[str, Any]:
+def parameter_values(node: Node, schema: Iterable[ParamSpec]) -> dict[str, Any]:
     """Return ``{name: value}`` of the declared parameters of ``schema``."""
     return {spec.name: node.get_parameter(spec.name).value for spec in schema}

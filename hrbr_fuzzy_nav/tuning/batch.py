@@ -1,13 +1,13 @@
 """N closed-loop course runs in lock-step: the batch form of ``runner.run_course``.
 
 All candidates drive the same course on the kinematic model at the same control rate; each has
-its own law parameters (membership functions and far-point k for ``hrbr_fuzzy``, lookahead
-distance for ``pure_pursuit``) and its own plant (:class:`~sim_jackal.kinematic.KinematicParams`:
-delay, lags, gains). Each control step, as in ``run_course``: the law sees the pose, its command
-is recorded and held on the vehicle for one period; a candidate's run ends at the first step
-its segment tracker reports the course complete (that sample included), or at the time limit.
-A candidate stays in the arrays after it has finished (its later samples are not scored), so
-the batch runs until the last one is done.
+its own law record (membership functions and far-point k for ``hrbr_fuzzy``, lookahead distance
+for ``pure_pursuit``; the law's batched form steps them together) and its own plant
+(:class:`~sim_jackal.kinematic.KinematicParams`: delay, lags, gains). Each control step, as in
+``run_course``: the law sees the pose, its command is recorded and held on the vehicle for one
+period; a candidate's run ends at the first step its segment tracker reports the course
+complete (that sample included), or at the time limit. A candidate stays in the arrays after it
+has finished (its later samples are not scored), so the batch runs until the last one is done.
 
 The scores are the paper's metrics (PAPER.md §7) over each run's scored window, computed from
 the dist_err_line samples of the controller's own tracker — the samples
@@ -23,20 +23,22 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.control.registry import get_law
 from hrbr_fuzzy_nav.errors import ParamError
-from hrbr_fuzzy_nav.runner import default_max_time_s
-from hrbr_fuzzy_nav.tuning.batch_laws import BatchFis, BatchPurePursuit, BatchTracker
+from hrbr_fuzzy_nav.runner import default_max_time_s, run_law
+from hrbr_fuzzy_nav.tuning.batch_laws import BatchTracker
 from hrbr_fuzzy_nav.tuning.batch_plant import BatchKinematic
+from sim_jackal.kinematic import KinematicJackal
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-    from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
+    from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.kinematic import KinematicParams
 
-__all__ = ['BatchResult', 'run_batch']
+__all__ = ['BatchResult', 'run_batch', 'run_one_by_one']
 
 
 @dataclass(frozen=True)
@@ -84,28 +86,11 @@ class BatchResult:
         return int(self.rmse_m.size)
 
 
-def _broadcast(value: float | Sequence[float] | FloatArray, size: int, name: str) -> FloatArray:
-    array: FloatArray = np.asarray(value, dtype=np.float64)
-    if array.ndim == 0:
-        filled: FloatArray = np.full(size, float(array))
-        return filled
-    if array.shape != (size,):
-        msg = f'{name}: needs one value or {size}, got shape {array.shape}'
-        raise ParamError(msg)
-    copied: FloatArray = array.copy()
-    return copied
-
-
 def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
     course: Course,
-    *,
-    law: str,
+    candidates: Sequence[LawParams],
     plants: Sequence[KinematicParams],
-    systems: Sequence[FuzzySystem] | None = None,
-    far_point_k: float | Sequence[float] | FloatArray = 0.95,
-    lookahead_distance: float | Sequence[float] | FloatArray = 0.5,
-    speed_mps: float | None = None,
-    max_angular_velocity: float = 4.0,
+    *,
     control_rate_hz: float = 50.0,
     max_time_s: float | None = None,
     abort_error_m: float | None = None,
@@ -113,15 +98,15 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
 ) -> BatchResult:
     """Drive ``course`` with N candidates in lock-step on the kinematic model (module doc).
 
+    The candidates are records of one law (:func:`~hrbr_fuzzy_nav.control.registry.law_params`)
+    at one speed; a law without a batched form
+    (:attr:`~hrbr_fuzzy_nav.control.base.LawDefinition.batch`) is run one candidate at a
+    time with :func:`~hrbr_fuzzy_nav.runner.run_course` instead (:func:`run_one_by_one`).
+
     Args:
         course: the course; every vehicle starts at ``course.start``.
-        law: ``hrbr_fuzzy`` or ``pure_pursuit``.
-        plants: the kinematic parameters of each candidate (N of them).
-        systems: for ``hrbr_fuzzy``, one fuzzy system per candidate (or one for all).
-        far_point_k: the segment tracker's k, one for all or one per candidate [1].
-        lookahead_distance: pure pursuit's L_d, one for all or one per candidate [m].
-        speed_mps: the commanded speed [m/s]; the course's if None.
-        max_angular_velocity: the ω limit [rad/s].
+        candidates: the law records, one per run (N of them), or one for every plant.
+        plants: the kinematic parameters of each run (N of them).
         control_rate_hz: control rate [Hz].
         max_time_s: time limit [s]; :func:`~hrbr_fuzzy_nav.runner.default_max_time_s` if None.
         abort_error_m: stop a run (not completed) once |dist_err_line| exceeds this [m]; None:
@@ -129,42 +114,40 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
         record: keep the per-step traces.
 
     Raises:
-        ParamError: an unknown law, a missing fuzzy system, mismatched sizes or a bad rate.
+        ParamError: candidates of several laws or speeds, mismatched sizes or a bad rate.
     """
     size = len(plants)
-    if law not in ('hrbr_fuzzy', 'pure_pursuit'):
-        msg = f'law must be hrbr_fuzzy or pure_pursuit, got {law!r}'
+    if len(candidates) == 1 and size > 1:
+        candidates = list(candidates) * size
+    if len(candidates) != size or not size:
+        msg = f'candidates: needs one or {size} law records, got {len(candidates)}'
+        raise ParamError(msg)
+    laws = {c.law for c in candidates}
+    speeds = {c.linear_velocity for c in candidates}
+    if len(laws) != 1 or len(speeds) != 1:
+        msg = f'candidates: a batch is one law at one speed, got {sorted(laws)} at {speeds}'
         raise ParamError(msg)
     if not math.isfinite(control_rate_hz) or control_rate_hz <= 0.0:
         msg = f'control_rate_hz must be > 0, got {control_rate_hz!r}'
         raise ParamError(msg)
-    speed = course.speed_mps if speed_mps is None else float(speed_mps)
+    definition = get_law(candidates[0].law)
+    if definition.batch is None:
+        return run_one_by_one(
+            course,
+            candidates,
+            plants,
+            control_rate_hz=control_rate_hz,
+            max_time_s=max_time_s,
+            record=record,
+        )
+    speed = float(speeds.pop())
     limit_s = default_max_time_s(course, speed) if max_time_s is None else float(max_time_s)
     period_s = 1.0 / control_rate_hz
     max_steps = math.ceil(limit_s * control_rate_hz)
-    k = _broadcast(far_point_k, size, 'far_point_k')
+    k = np.array([c.far_point_k for c in candidates], dtype=np.float64)
     plant = BatchKinematic(plants)
     tracker = BatchTracker(course.waypoints, k)
-    fis: BatchFis | None = None
-    pursuit: BatchPurePursuit | None = None
-    if law == 'hrbr_fuzzy':
-        if systems is None:
-            from hrbr_fuzzy_nav.control.fuzzy import load_shipped_controller  # noqa: PLC0415
-
-            systems = [load_shipped_controller()]
-        if len(systems) == 1 and size > 1:
-            systems = list(systems) * size
-        if len(systems) != size:
-            msg = f'systems: needs one or {size} fuzzy systems, got {len(systems)}'
-            raise ParamError(msg)
-        fis = BatchFis(systems)
-    else:
-        pursuit = BatchPurePursuit(
-            course.waypoints,
-            _broadcast(lookahead_distance, size, 'lookahead_distance'),
-            desired_linear_velocity=speed,
-            max_angular_velocity=max_angular_velocity,
-        )
+    law = definition.batch(course, candidates)
     start = course.start
     state = plant.reset(x_m=start.x, y_m=start.y, yaw_rad=start.yaw)
     rows = max_steps + 1
@@ -184,12 +167,7 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
         x, y, yaw = state.x_m, state.y_m, state.yaw_rad
         tracked = tracker.update(x, y, yaw)
         complete = tracked.complete
-        if fis is not None:
-            raw = fis.evaluate(tracked.fis_inputs())
-            omega = np.maximum(-max_angular_velocity, np.minimum(max_angular_velocity, raw))
-        else:
-            assert pursuit is not None  # noqa: S101 - one of the two laws is set
-            omega = pursuit.compute(x, y, yaw)
+        omega = law.step(x, y, yaw, tracked)
         if complete.any():
             omega = np.where(complete, 0.0, omega)
             linear = np.where(complete, 0.0, speed)
@@ -248,4 +226,63 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
         yaw_rad=yaws[:steps_taken].T.copy() if record else np.zeros((size, 0)),
         angular_vel=omegas[:steps_taken].T.copy() if record else np.zeros((size, 0)),
         dist_err_line=e.T.copy() if record else np.zeros((size, 0)),
+    )
+
+
+def run_one_by_one(
+    course: Course,
+    candidates: Sequence[LawParams],
+    plants: Sequence[KinematicParams],
+    *,
+    control_rate_hz: float = 50.0,
+    max_time_s: float | None = None,
+    record: bool = False,
+) -> BatchResult:
+    """The batch's result from N in-process runs (a law without a batched form).
+
+    Each run is :func:`~hrbr_fuzzy_nav.runner.run_law` on its own
+    :class:`~sim_jackal.kinematic.KinematicJackal`; the traces, when recorded, are padded with
+    their last sample to the longest run.
+    """
+    results = [
+        run_law(
+            course,
+            params,
+            KinematicJackal(params=plant),
+            control_rate_hz=control_rate_hz,
+            max_time_s=max_time_s,
+        )
+        for params, plant in zip(candidates, plants, strict=True)
+    ]
+    steps = max(len(r.trace) for r in results)
+
+    def column(name: str) -> FloatArray:
+        if not record:
+            return np.zeros((len(results), 0))
+        padded = [
+            np.concatenate([r.column(name), np.full(steps - len(r.trace), r.column(name)[-1])])
+            for r in results
+        ]
+        stacked: FloatArray = np.vstack(padded)
+        return stacked
+
+    scores = [r.score for r in results]
+    return BatchResult(
+        rmse_m=np.array([s.rmse_m for s in scores]),
+        max_error_m=np.array([s.max_error_m for s in scores]),
+        cct_s=np.array([s.cct_s for s in scores]),
+        path_length_m=np.array([s.path_length_m for s in scores]),
+        completed=np.array([s.completed for s in scores], dtype=bool),
+        aborted=np.zeros(len(scores), dtype=bool),
+        completion_time_s=np.array(
+            [s.completion_time_s if s.completed else math.nan for s in scores]
+        ),
+        n_scored=np.array([s.n_scored for s in scores], dtype=np.int64),
+        mean_abs_angular_accel_radps2=np.array([s.mean_abs_angular_accel_radps2 for s in scores]),
+        t_s=np.arange(steps, dtype=np.float64) / control_rate_hz,
+        x_m=column('x_m'),
+        y_m=column('y_m'),
+        yaw_rad=column('yaw_rad'),
+        angular_vel=column('omega_cmd'),
+        dist_err_line=column('dist_err_line'),
     )

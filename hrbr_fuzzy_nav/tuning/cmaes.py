@@ -22,22 +22,22 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
 from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.tuning.objective import (
     CostWeights,
     EvalTask,
-    LawCandidate,
     PlantVariant,
     RunMetrics,
     evaluate_task,
     run_costs,
 )
-from hrbr_fuzzy_nav.tuning.vector import FisVector, LookaheadVector
+from hrbr_fuzzy_nav.tuning.space import law_space
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
-    from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
+    from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.dynamic.params import JackalParams
@@ -51,16 +51,14 @@ class TuneProblem:
     """What to tune, on what, and how hard.
 
     Attributes:
-        law: ``hrbr_fuzzy`` or ``pure_pursuit``.
+        base: the starting law record (the law, its values, a starting fuzzy system); the
+            tuned parameters move around it (:func:`~hrbr_fuzzy_nav.tuning.space.law_space`).
         courses: the training courses.
         model: ``kinematic`` or ``dynamic``.
         kinematic: the kinematic preset (model ``kinematic``).
         dynamic: the dynamic preset (model ``dynamic``).
         variants: the plant variants every candidate is evaluated on.
-        system: the nominal fuzzy system (``hrbr_fuzzy``).
-        far_point_k: the nominal far-point factor.
-        tune_far_point: tune k too (``hrbr_fuzzy``).
-        lookahead_distance: the nominal lookahead (``pure_pursuit``) [m].
+        tune_far_point: tune k too (the fuzzy law).
         weights: the cost weights.
         budget: closed-loop course runs allowed.
         seed: the seed (≥ 0).
@@ -68,21 +66,23 @@ class TuneProblem:
         sigma0: CMA-ES initial step size in the [−1, 1] box.
     """
 
-    law: str
+    base: LawParams
     courses: tuple[Course, ...]
     model: str = 'kinematic'
     kinematic: KinematicParams | None = None
     dynamic: JackalParams | None = None
     variants: tuple[PlantVariant, ...] = ()
-    system: FuzzySystem | None = None
-    far_point_k: float = 0.95
     tune_far_point: bool = False
-    lookahead_distance: float = 0.5
     weights: CostWeights = field(default_factory=CostWeights)
     budget: int = 2000
     seed: int = 0
     popsize: int | None = None
     sigma0: float = 0.3
+
+    @property
+    def law(self) -> str:
+        """The law tuned."""
+        return self.base.law
 
 
 @dataclass(frozen=True)
@@ -107,9 +107,7 @@ class TuneResult:
         history: one entry per generation.
         runs: closed-loop course runs used.
         wall_time_s: wall-clock time [s].
-        system: the tuned fuzzy system (``hrbr_fuzzy``), else None.
-        far_point_k: the tuned (or nominal) k.
-        lookahead_distance: the tuned (or nominal) lookahead [m].
+        params: the tuned law record (the fuzzy law's system attached to ``fis_file``).
     """
 
     x_best: FloatArray
@@ -119,9 +117,13 @@ class TuneResult:
     history: tuple[Generation, ...]
     runs: int
     wall_time_s: float
-    system: FuzzySystem | None
-    far_point_k: float
-    lookahead_distance: float
+    params: LawParams
+
+    @property
+    def system(self) -> FuzzySystem | None:
+        """The tuned fuzzy system of the fuzzy law, else None."""
+        system = self.params.attachments.get('fis_file')
+        return system if isinstance(system, FuzzySystem) else None
 
 
 def _nominal(reference: RunMetrics) -> RunMetrics:
@@ -147,20 +149,7 @@ class _Evaluator:
     ) -> None:
         self.problem = problem
         self.executor = executor
-        if problem.law == 'hrbr_fuzzy':
-            if problem.system is None:
-                msg = 'tune: hrbr_fuzzy needs a fuzzy system'
-                raise ParamError(msg)
-            self.space: FisVector | LookaheadVector = FisVector(
-                problem.system,
-                far_point_k=problem.far_point_k,
-                tune_far_point=problem.tune_far_point,
-            )
-        elif problem.law == 'pure_pursuit':
-            self.space = LookaheadVector(problem.lookahead_distance)
-        else:
-            msg = f'law must be hrbr_fuzzy or pure_pursuit, got {problem.law!r}'
-            raise ParamError(msg)
+        self.space = law_space(problem.base, tune_far_point=problem.tune_far_point)
         if problem.model == 'kinematic':
             if problem.kinematic is None:
                 msg = 'tune: the kinematic model needs a kinematic preset'
@@ -181,21 +170,15 @@ class _Evaluator:
         self.runs = 0
         self.reference: list[RunMetrics] = []
 
-    def candidate(self, x: FloatArray) -> LawCandidate:
-        space = self.space
-        if isinstance(space, FisVector):
-            return LawCandidate(system=space.decode(x), far_point_k=space.far_point(x))
-        return LawCandidate(
-            lookahead_distance=space.decode(x), far_point_k=self.problem.far_point_k
-        )
+    def candidate(self, x: FloatArray) -> LawParams:
+        return self.space.decode(x)
 
-    def metrics(self, candidates: Sequence[LawCandidate]) -> list[RunMetrics]:
+    def metrics(self, candidates: Sequence[LawParams]) -> list[RunMetrics]:
         problem = self.problem
         tasks = [
             EvalTask(
                 model=problem.model,
                 course=course,
-                law=problem.law,
                 candidates=tuple(candidates),
                 plants=self.plants,
                 abort_error_m=problem.weights.abort_error_m,
@@ -303,7 +286,5 @@ def tune(
         history=tuple(history),
         runs=evaluator.runs,
         wall_time_s=time.perf_counter() - start,
-        system=best.system,
-        far_point_k=best.far_point_k,
-        lookahead_distance=best.lookahead_distance,
+        params=best,
     )

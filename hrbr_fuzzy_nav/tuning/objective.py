@@ -27,18 +27,18 @@ model runs one by one (:func:`hrbr_fuzzy_nav.runner.run_course`).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hrbr_fuzzy_nav.errors import ParamError
+from hrbr_fuzzy_nav.runner import run_law
 from hrbr_fuzzy_nav.tuning.batch import run_batch
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-    from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
+    from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.dynamic.params import JackalParams
@@ -47,7 +47,6 @@ if TYPE_CHECKING:
 __all__ = [
     'CostWeights',
     'EvalTask',
-    'LawCandidate',
     'PlantVariant',
     'RunMetrics',
     'evaluate_dynamic',
@@ -135,15 +134,6 @@ def plant_variants(
 
 
 @dataclass(frozen=True)
-class LawCandidate:
-    """What one candidate changes in the law: a fuzzy system and k, or a lookahead distance."""
-
-    system: FuzzySystem | None = None
-    far_point_k: float = 0.95
-    lookahead_distance: float = 0.5
-
-
-@dataclass(frozen=True)
 class RunMetrics:
     """The paper's metrics of runs, arrays of one shape (module doc)."""
 
@@ -171,30 +161,28 @@ def run_costs(metrics: RunMetrics, reference: RunMetrics, weights: CostWeights) 
     return cost
 
 
+def _at_course_speed(course: Course, candidates: Sequence[LawParams]) -> list[LawParams]:
+    return [c.with_speed(course.speed_mps) for c in candidates]
+
+
 def evaluate_kinematic(
     course: Course,
-    law: str,
-    candidates: Sequence[LawCandidate],
+    candidates: Sequence[LawParams],
     plants: Sequence[KinematicParams],
     abort_error_m: float | None = None,
     *,
     control_rate_hz: float = 50.0,
 ) -> RunMetrics:
-    """Run every candidate on every plant on ``course``, in one batch.
+    """Run every candidate on every plant on ``course``, in one batch, at the course's speed.
 
     Returns:
         Metrics of shape (candidates, plants).
     """
-    rows = [(c, p) for c in candidates for p in plants]
+    rows = [(c, p) for c in _at_course_speed(course, candidates) for p in plants]
     result = run_batch(
         course,
-        law=law,
-        plants=[p for _, p in rows],
-        systems=[c.system for c, _ in rows if c.system is not None]
-        if law == 'hrbr_fuzzy'
-        else None,
-        far_point_k=[c.far_point_k for c, _ in rows],
-        lookahead_distance=[c.lookahead_distance for c, _ in rows],
+        [c for c, _ in rows],
+        [p for _, p in rows],
         abort_error_m=abort_error_m,
         control_rate_hz=control_rate_hz,
     )
@@ -210,8 +198,7 @@ def evaluate_kinematic(
 
 def evaluate_dynamic(
     course: Course,
-    law: str,
-    candidates: Sequence[LawCandidate],
+    candidates: Sequence[LawParams],
     plants: Sequence[JackalParams],
     *,
     control_rate_hz: float = 50.0,
@@ -221,10 +208,7 @@ def evaluate_dynamic(
     Returns:
         Metrics of shape (candidates, plants).
     """
-    from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw  # noqa: PLC0415
-    from hrbr_fuzzy_nav.params import LawParams  # noqa: PLC0415
-    from hrbr_fuzzy_nav.runner import run_course  # noqa: PLC0415
-    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415
+    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio, dynamic only
 
     shape = (len(candidates), len(plants))
     rmse = np.zeros(shape)
@@ -232,28 +216,11 @@ def evaluate_dynamic(
     cct = np.zeros(shape)
     completed = np.zeros(shape, dtype=bool)
     accel = np.zeros(shape)
-    for i, candidate in enumerate(candidates):
-        params = LawParams(
-            linear_velocity=course.speed_mps,
-            far_point_k=candidate.far_point_k,
-            lookahead_distance=candidate.lookahead_distance,
-        )
+    for i, params in enumerate(_at_course_speed(course, candidates)):
         for j, plant in enumerate(plants):
-            tracker = (
-                HrbrFuzzyLaw(params, fis=candidate.system)
-                if law == 'hrbr_fuzzy'
-                else PurePursuitLaw(params)
-            )
-            run = run_course(
-                course,
-                tracker,
-                DynamicJackal(plant),
-                speed_mps=course.speed_mps,
-                max_angular_velocity=params.max_angular_velocity,
-                far_point_k=params.far_point_k,
-                control_rate_hz=control_rate_hz,
-            )
-            s = run.score
+            s = run_law(
+                course, params, DynamicJackal(plant), control_rate_hz=control_rate_hz
+            ).score
             rmse[i, j], max_error[i, j], cct[i, j] = s.rmse_m, s.max_error_m, s.cct_s
             completed[i, j] = s.completed
             accel[i, j] = s.mean_abs_angular_accel_radps2
@@ -268,8 +235,7 @@ class EvalTask:
 
     model: str
     course: Course
-    law: str
-    candidates: tuple[LawCandidate, ...]
+    candidates: tuple[LawParams, ...]
     plants: tuple[KinematicParams, ...] | tuple[JackalParams, ...]
     abort_error_m: float | None = None
 
@@ -279,21 +245,8 @@ def evaluate_task(task: EvalTask) -> RunMetrics:
     if task.model == 'kinematic':
         return evaluate_kinematic(
             task.course,
-            task.law,
             task.candidates,
             task.plants,  # type: ignore[arg-type]
             task.abort_error_m,
         )
-    return evaluate_dynamic(task.course, task.law, task.candidates, task.plants)  # type: ignore[arg-type]
-
-
-def mean_cost(costs: FloatArray) -> FloatArray:
-    """Return each candidate's cost: the mean over its runs (all axes but the first)."""
-    flat = costs.reshape(costs.shape[0], -1)
-    result: FloatArray = np.mean(flat, axis=1)
-    return result
-
-
-def finite_or(value: float, fallback: float) -> float:
-    """Return ``value`` if finite, else ``fallback``."""
-    return value if math.isfinite(value) else fallback
+    return evaluate_dynamic(task.course, task.candidates, task.plants)  # type: ignore[arg-type]

@@ -16,12 +16,15 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.control.registry import get_law
+from hrbr_fuzzy_nav.runner import run_law
 from hrbr_fuzzy_nav.tuning.batch import run_batch
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from pathlib import Path
 
+    from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.tuning.cmaes import TuneResult
@@ -53,61 +56,21 @@ class ComparisonRow:
         return 100.0 * (self.rmse_after_m / self.rmse_before_m - 1.0)
 
 
-@dataclass(frozen=True)
-class LawSetting:
-    """A law and what a candidate changes in it (the nominal or the tuned one)."""
-
-    system: FuzzySystem | None = None
-    far_point_k: float = 0.95
-    lookahead_distance: float = 0.5
-
-
-def _dynamic_run(course: Course, law: str, setting: LawSetting, plant: JackalParams) -> object:
-    from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw  # noqa: PLC0415
-    from hrbr_fuzzy_nav.params import LawParams  # noqa: PLC0415
-    from hrbr_fuzzy_nav.runner import run_course  # noqa: PLC0415
-    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415
-
-    params = LawParams(
-        linear_velocity=course.speed_mps,
-        far_point_k=setting.far_point_k,
-        lookahead_distance=setting.lookahead_distance,
-    )
-    tracker = (
-        HrbrFuzzyLaw(params, fis=setting.system) if law == 'hrbr_fuzzy' else PurePursuitLaw(params)
-    )
-    return run_course(
-        course,
-        tracker,
-        DynamicJackal(plant),
-        speed_mps=course.speed_mps,
-        max_angular_velocity=params.max_angular_velocity,
-        far_point_k=params.far_point_k,
-    ).score
-
-
 def evaluate_before_after(
-    law: str,
-    before: LawSetting,
-    after: LawSetting,
+    before: LawParams,
+    after: LawParams,
     courses: Sequence[tuple[Course, str]],
     *,
     kinematic: KinematicParams,
     dynamic: JackalParams | None,
 ) -> list[ComparisonRow]:
     """Drive ``before`` and ``after`` on every (course, role) on both presets (module doc)."""
+    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio, dynamic only
+
     rows: list[ComparisonRow] = []
     for course, role in courses:
-        settings = (before, after)
-        systems = [s.system for s in settings if s.system is not None]
-        batch = run_batch(
-            course,
-            law=law,
-            plants=[kinematic, kinematic],
-            systems=systems or None,
-            far_point_k=[s.far_point_k for s in settings],
-            lookahead_distance=[s.lookahead_distance for s in settings],
-        )
+        pair = [before.with_speed(course.speed_mps), after.with_speed(course.speed_mps)]
+        batch = run_batch(course, pair, [kinematic, kinematic])
         rows.append(
             ComparisonRow(
                 course=course.name,
@@ -125,21 +88,23 @@ def evaluate_before_after(
         )
     if dynamic is not None:
         for course, role in courses:
-            b = _dynamic_run(course, law, before, dynamic)
-            a = _dynamic_run(course, law, after, dynamic)
+            b, a = (
+                run_law(course, p.with_speed(course.speed_mps), DynamicJackal(dynamic)).score
+                for p in (before, after)
+            )
             rows.append(
                 ComparisonRow(
                     course=course.name,
                     role=role,
                     model='dynamic',
-                    rmse_before_m=b.rmse_m,  # type: ignore[attr-defined]
-                    rmse_after_m=a.rmse_m,  # type: ignore[attr-defined]
-                    max_error_before_m=b.max_error_m,  # type: ignore[attr-defined]
-                    max_error_after_m=a.max_error_m,  # type: ignore[attr-defined]
-                    cct_before_s=b.cct_s,  # type: ignore[attr-defined]
-                    cct_after_s=a.cct_s,  # type: ignore[attr-defined]
-                    completed_before=b.completed,  # type: ignore[attr-defined]
-                    completed_after=a.completed,  # type: ignore[attr-defined]
+                    rmse_before_m=b.rmse_m,
+                    rmse_after_m=a.rmse_m,
+                    max_error_before_m=b.max_error_m,
+                    max_error_after_m=a.max_error_m,
+                    cct_before_s=b.cct_s,
+                    cct_after_s=a.cct_s,
+                    completed_before=b.completed,
+                    completed_after=a.completed,
                 )
             )
     return rows
@@ -229,6 +194,21 @@ def plot_membership(before: FuzzySystem, after: FuzzySystem, path: Path) -> None
     plt.close(fig)
 
 
+def tuned_text(result: TuneResult) -> str:
+    """Say the tuned values of the law's schema parameters (the far-point k for a ``.fis``)."""
+    params = result.params
+    schema = {spec.name: spec for spec in get_law(params.law).full_schema}
+    names = [name for name in result.names if name in schema] or ['far_point_k']
+    parts = []
+    for name in names:
+        unit = schema[name].unit
+        label = 'far-point k' if name == 'far_point_k' else name.replace('_', ' ')
+        parts.append(
+            f'{label} {params.number(name):.4f}' + ('' if unit in ('', '1') else f' {unit}')
+        )
+    return ', '.join(parts)
+
+
 def write_report(
     directory: Path,
     *,
@@ -246,11 +226,7 @@ def write_report(
     if before is not None and result.system is not None:
         plot_membership(before, result.system, directory / 'membership.png')
         figures.append('membership.png')
-    tuned = (
-        f'far-point k {result.far_point_k:.4f}'
-        if law == 'hrbr_fuzzy'
-        else f'lookahead distance {result.lookahead_distance:.4f} m'
-    )
+    tuned = tuned_text(result)
     text = [
         f'# Tuning report: {law}',
         '',
@@ -277,8 +253,7 @@ def write_report(
         'cost_nominal': result.cost_nominal,
         'cost_best': result.cost_best,
         'x_best': dict(zip(result.names, result.x_best.tolist(), strict=True)),
-        'far_point_k': result.far_point_k,
-        'lookahead_distance': result.lookahead_distance,
+        'values': dict(result.params.values),
         'history': [asdict(g) for g in result.history],
         'rows': [asdict(r) | {'rmse_change_percent': r.rmse_change_percent} for r in rows],
     }

@@ -1,13 +1,13 @@
 """Global sensitivity of the paper's metrics to the law's and the plant's parameters (SALib).
 
-The factors are the law's parameter vector (:mod:`.vector`: every membership-function
-coordinate in [−1, 1], or pure pursuit's lookahead) and the kinematic plant's delay, speed
-factor and the two lag time constants, each over a range around the preset. For every sample
-the law drives every course on its plant (one batch per course, :mod:`.batch`); the outputs are
-the mean over the courses of RMSE and of max error relative to the nominal controller on the
-preset (1 = as the preset). SALib gives Sobol first-order and total indices with bootstrap
-confidence intervals (Saltelli sampling, N·(D + 2) runs per course), or Morris elementary
-effects (μ*, σ; r·(D + 1) runs per course) for a cheap screen.
+The factors are the law's parameter vector (:mod:`.space`: every membership-function coordinate
+in [−1, 1] for the fuzzy law, or the law's schema parameters with a tune range) and the
+kinematic plant's delay, speed factor and the two lag time constants, each over a range around
+the preset. For every sample the law drives every course on its plant (one batch per course,
+:mod:`.batch`); the outputs are the mean over the courses of RMSE and of max error relative to
+the nominal controller on the preset (1 = as the preset). SALib gives Sobol first-order and
+total indices with bootstrap confidence intervals (Saltelli sampling, N·(D + 2) runs per
+course), or Morris elementary effects (μ*, σ; r·(D + 1) runs per course) for a cheap screen.
 """
 
 from __future__ import annotations
@@ -19,14 +19,15 @@ import numpy as np
 
 from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.tuning.batch import run_batch
-from hrbr_fuzzy_nav.tuning.vector import FisVector, LookaheadVector
+from hrbr_fuzzy_nav.tuning.space import law_space
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from pathlib import Path
 
-    from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
+    from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.geometry.course import Course
+    from hrbr_fuzzy_nav.tuning.space import LawSpace
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.kinematic import KinematicParams
 
@@ -75,9 +76,8 @@ def _plant(base: KinematicParams, row: FloatArray) -> KinematicParams:
 
 
 def _evaluate(
-    law: str,
     courses: Sequence[Course],
-    space: FisVector | LookaheadVector,
+    space: LawSpace,
     preset: KinematicParams,
     samples: FloatArray,
 ) -> tuple[FloatArray, FloatArray]:
@@ -86,24 +86,13 @@ def _evaluate(
     rmse = np.zeros(samples.shape[0])
     max_error = np.zeros(samples.shape[0])
     for course in courses:
-        reference = run_batch(course, law=law, plants=[preset], abort_error_m=3.0)
+        base = space.base.with_speed(course.speed_mps)
+        reference = run_batch(course, [base], [preset], abort_error_m=3.0)
         for start in range(0, samples.shape[0], _CHUNK):
             rows = samples[start : start + _CHUNK]
             plants = [_plant(preset, row[d:]) for row in rows]
-            if isinstance(space, FisVector):
-                systems: list[FuzzySystem] | None = [space.decode(row[:d]) for row in rows]
-                lookahead = [0.5] * len(rows)
-            else:
-                systems = None
-                lookahead = [space.decode(row[:d]) for row in rows]
-            result = run_batch(
-                course,
-                law=law,
-                plants=plants,
-                systems=systems,
-                lookahead_distance=lookahead,
-                abort_error_m=3.0,
-            )
+            candidates = [space.decode(row[:d]).with_speed(course.speed_mps) for row in rows]
+            result = run_batch(course, candidates, plants, abort_error_m=3.0)
             rmse[start : start + len(rows)] += result.rmse_m / reference.rmse_m[0]
             max_error[start : start + len(rows)] += result.max_error_m / reference.max_error_m[0]
     return rmse / len(courses), max_error / len(courses)
@@ -111,32 +100,30 @@ def _evaluate(
 
 def run_sensitivity(
     *,
-    law: str,
+    base: LawParams,
     courses: Sequence[Course],
     preset: KinematicParams,
-    system: FuzzySystem | None,
     samples: int,
     seed: int = 0,
     method: str = 'sobol',
 ) -> SensitivityResult:
     """Run the analysis of the module doc.
 
+    Args:
+        base: the law record the factors move around (:func:`.space.law_space`).
+        courses: the courses driven.
+        preset: the kinematic plant the plant factors move around.
+        samples: Sobol base samples N, or Morris trajectories.
+        seed: the samplers' seed.
+        method: ``sobol`` or ``morris``.
+
     Raises:
-        ParamError: a bad law, method or sample count.
+        ParamError: a law without tunable parameters, a bad method or sample count.
     """
     if samples < 2:
         msg = f'--samples: must be >= 2, got {samples}'
         raise ParamError(msg)
-    if law == 'hrbr_fuzzy':
-        if system is None:
-            msg = 'sensitivity: hrbr_fuzzy needs a fuzzy system'
-            raise ParamError(msg)
-        space: FisVector | LookaheadVector = FisVector(system)
-    elif law == 'pure_pursuit':
-        space = LookaheadVector()
-    else:
-        msg = f'law must be hrbr_fuzzy or pure_pursuit, got {law!r}'
-        raise ParamError(msg)
+    space = law_space(base)
     names = [*space.names, *(name for name, _, _ in PLANT_FACTORS)]
     bounds = [[-1.0, 1.0]] * space.dimension + [[lo, hi] for _, lo, hi in PLANT_FACTORS]
     problem = {'num_vars': len(names), 'names': names, 'bounds': bounds}
@@ -146,7 +133,7 @@ def run_sensitivity(
         from SALib.sample import sobol as sobol_sample  # noqa: PLC0415
 
         x = sobol_sample.sample(problem, samples, calc_second_order=False, seed=seed)
-        outputs = _evaluate(law, courses, space, preset, x)
+        outputs = _evaluate(courses, space, preset, x)
         for key, y in zip(OUTPUTS, outputs, strict=True):
             s = sobol.analyze(problem, y, calc_second_order=False, seed=seed)
             indices[key] = {
@@ -157,7 +144,7 @@ def run_sensitivity(
         from SALib.sample import morris as morris_sample  # noqa: PLC0415
 
         x = morris_sample.sample(problem, samples, num_levels=4, seed=seed)
-        outputs = _evaluate(law, courses, space, preset, x)
+        outputs = _evaluate(courses, space, preset, x)
         for key, y in zip(OUTPUTS, outputs, strict=True):
             s = morris.analyze(problem, x, y, num_levels=4, seed=seed)
             indices[key] = {

@@ -27,15 +27,14 @@ Derivation from the ``.fis`` (nothing is listed by hand). For each variable:
    nominal system (to rounding).
 
 Optionally the far-point factor k (PAPER.md §2) is one more coordinate, mapped piecewise
-linearly from [−1, 0, 1] to [0.7, k⁰, 1.0]. For pure pursuit the one coordinate is the
-lookahead distance, L_d = L⁰_d · 4^x (x in [−1, 1]: L⁰/4 … 4 L⁰).
+linearly from [−1, 0, 1] to [0.7, k⁰, 1.0]. Other laws are tuned over their schema parameters
+(:mod:`.space`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
 import itertools
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -51,7 +50,7 @@ if TYPE_CHECKING:
 
     from hrbr_fuzzy_nav.types import FloatArray
 
-__all__ = ['FisVector', 'LookaheadVector', 'ParameterInfo']
+__all__ = ['FisVector', 'ParameterInfo']
 
 _MERGE_TOL = 1e-9
 """Corner values closer than this (relative to the variable's scale) are one breakpoint."""
@@ -401,39 +400,3 @@ def _move_peaks(
         new_peak = values[_find(list(values), _peak(term))]
         terms.append(replace(term, params=tuple(new_peak + d for d in offset)))
     return replace(variable, terms=tuple(terms))
-
-
-class LookaheadVector:
-    """Pure pursuit's one tunable parameter: L_d = L⁰_d · 4^x, x in [−1, 1] (module doc)."""
-
-    def __init__(self, lookahead_distance: float = 0.5) -> None:
-        if not (math.isfinite(lookahead_distance) and lookahead_distance > 0.0):
-            msg = f'lookahead_distance must be > 0, got {lookahead_distance!r}'
-            raise ParamError(msg)
-        self.lookahead_distance = float(lookahead_distance)
-        self.parameters = (
-            ParameterInfo(
-                'lookahead_distance',
-                'lookahead_distance',
-                f'L_d = {lookahead_distance:g} m · 4^x',
-            ),
-        )
-
-    @property
-    def dimension(self) -> int:
-        """Number of coordinates (1)."""
-        return 1
-
-    @property
-    def names(self) -> list[str]:
-        """The coordinate's name."""
-        return ['lookahead_distance']
-
-    def nominal(self) -> FloatArray:
-        """Return the vector of the nominal lookahead (0)."""
-        return np.zeros(1)
-
-    def decode(self, x: npt.ArrayLike) -> float:
-        """Return L_d [m] for the vector ``x`` (clipped to the box)."""
-        value = float(np.clip(np.asarray(x, dtype=np.float64).reshape(-1)[0], -1.0, 1.0))
-        return float(self.lookahead_distance * 4.0**value)

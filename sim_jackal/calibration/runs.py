@@ -42,9 +42,9 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 import yaml
 
+from hrbr_fuzzy_nav.control.registry import law_names
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker
-from hrbr_fuzzy_nav.params import LAW_NAMES
 from hrbr_fuzzy_nav.types import Pose2D
 from sim_jackal.errors import SimConfigError
 
@@ -250,9 +250,9 @@ def _entry(path: Path, base: Path, index: int, raw: object) -> RunEntry:
                 str(path), f'{where}.{key}', f'must be a non-empty string, got {raw[key]!r}'
             )
     law = raw['law']
-    if law not in LAW_NAMES:
+    if law not in law_names():
         raise _fail(
-            str(path), f'{where}.law', f'must be one of {", ".join(LAW_NAMES)}, got {law!r}'
+            str(path), f'{where}.law', f'must be one of {", ".join(law_names())}, got {law!r}'
         )
     speed = raw.get('speed')
     if speed is not None and (

@@ -156,19 +156,13 @@ def simulate_run(run: RealRun, params: VehicleParams) -> SimulatedRun:
     Returns:
         The simulated run, reduced like the real one.
     """
-    from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415 - keeps imports light
-    from hrbr_fuzzy_nav.params import LawParams  # noqa: PLC0415
-    from hrbr_fuzzy_nav.runner import run_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.control.registry import law_params  # noqa: PLC0415 - keeps imports light
+    from hrbr_fuzzy_nav.runner import run_law  # noqa: PLC0415
 
-    law_params = LawParams(linear_velocity=run.speed_mps)
-    law = make_law(run.law, law_params)
-    result = run_course(
+    result = run_law(
         replace(run.course, start=run.start),
-        law,
+        law_params(run.law, speed_mps=run.speed_mps),
         make_model(params),
-        speed_mps=run.speed_mps,
-        max_angular_velocity=law_params.max_angular_velocity,
-        far_point_k=law_params.far_point_k,
     )
     x_all, y_all = result.column('x_m'), result.column('y_m')
     keep = distinct_poses(x_all, y_all)

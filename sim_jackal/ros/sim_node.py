@@ -27,7 +27,6 @@ from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
-from hrbr_fuzzy_nav.control.settings import SettingSpec
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
 from hrbr_fuzzy_nav.ros.conversions import (
     ns_to_stamp,
@@ -38,7 +37,8 @@ from hrbr_fuzzy_nav.ros.parameters import check_parameters, declare_settings, pa
 from hrbr_fuzzy_nav.ros.spin import StopRequested, raise_if_stop_requested, stop_on_signals
 from sim_jackal.command_gate import CommandGate
 from sim_jackal.errors import SimJackalError
-from sim_jackal.vehicles import MODEL_NAMES, make_vehicle
+from sim_jackal.settings import SIM_SETTINGS_SCHEMA
+from sim_jackal.vehicles import make_vehicle
 
 if TYPE_CHECKING:
     from rcl_interfaces.msg import SetParametersResult
@@ -46,48 +46,7 @@ if TYPE_CHECKING:
 
     from hrbr_fuzzy_nav.types import Pose2D
 
-__all__ = ['SIM_SETTINGS_SCHEMA', 'SimNode', 'main']
-
-SIM_SETTINGS_SCHEMA: tuple[SettingSpec, ...] = (
-    SettingSpec('model', 'dynamic', 'vehicle model', choices=MODEL_NAMES, read_only=True),
-    SettingSpec(
-        'dt', 0.0, 'internal physics step [s]; 0 = the model default', 0.0, 0.01, read_only=True
-    ),
-    SettingSpec(
-        'delay',
-        -1.0,
-        'command delay [s]; negative = the vehicle config (0.075 s)',
-        -1.0,
-        1.0,
-        read_only=True,
-    ),
-    SettingSpec('vehicle_config', '', 'vehicle config YAML; empty = shipped', read_only=True),
-    SettingSpec('course', '', 'start on this course (name or path); empty = initial_* pose'),
-    SettingSpec('initial_x', 0.0, 'start x [m]', -1e6, 1e6),
-    SettingSpec('initial_y', 0.0, 'start y [m]', -1e6, 1e6),
-    SettingSpec('initial_yaw', 0.0, 'start yaw [rad]', -math.pi, math.pi),
-    SettingSpec('odom_rate', 50.0, 'odometry rate [Hz]', 1.0, 2000.0, read_only=True),
-    SettingSpec(
-        'real_time_factor', 1.0, 'simulated s per wall s; 0 = as fast as possible', 0.0, 1000.0
-    ),
-    SettingSpec('lockstep', False, 'wait for a command after each odometry message'),
-    SettingSpec(
-        'lockstep_timeout', 1.0, 'longest wait for a command in lockstep [s]', 0.001, 60.0
-    ),
-    SettingSpec(
-        'cmd_timeout', 0.5, 'no command for this long (sim time) stops the wheels [s]', 0.01, 10.0
-    ),
-    SettingSpec('cmd_vel_stamped', False, 'subscribe to TwistStamped', read_only=True),
-    SettingSpec(
-        'wait_for_subscribers',
-        0,
-        'before starting, wait for this many odometry '
-        'subscribers (and, in lockstep, a command publisher), then 0.5 s more',
-        read_only=True,
-    ),
-    SettingSpec('odom_frame_id', 'odom', 'odometry frame', read_only=True),
-    SettingSpec('base_frame_id', 'base_link', 'robot body frame', read_only=True),
-)
+__all__ = ['SimNode', 'main']
 
 
 ODOMETRY_COVARIANCE: tuple[float, ...] = tuple(

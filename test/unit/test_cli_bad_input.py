@@ -58,6 +58,10 @@ FILES: dict[str, str | bytes] = {
     'one_input.fis': ONE_INPUT_FIS,
     'list.yaml': '- 1\n- 2\n',
     'ok.yaml': OK_COURSE,
+    'pp_params.yaml': 'law: pure_pursuit\nlookahead_distance: 0.35\n',
+    'bad_params.yaml': 'law: pure_pursuit\nlookahead: 0.35\n',
+    'nan_params.yaml': 'law: pure_pursuit\nlookahead_distance: .nan\n',
+    'list_params.yaml': '- 1\n',
     'speed_text.yaml': 'name: x\nspeed: fast\nwaypoints: [[0, 0], [1, 0]]\n',
     'speed_nan.yaml': 'name: x\nspeed: .nan\nwaypoints: [[0, 0], [1, 0]]\n',
     'speed_neg.yaml': 'name: x\nspeed: -1\nwaypoints: [[0, 0], [1, 0]]\n',
@@ -177,7 +181,7 @@ CASES: tuple[Case, ...] = (
     ),
     case(
         '--lookahead-distance NaN',
-        'run --course ok.yaml --lookahead-distance nan',
+        'run --course ok.yaml --law pure_pursuit --lookahead-distance nan',
         'error: --lookahead-distance: must be a finite number in [0.01, 10] m, got nan',
     ),
     case(
@@ -190,6 +194,43 @@ CASES: tuple[Case, ...] = (
     case('random-bytes --fis', 'run --course ok.yaml --fis random.fis', 'random.fis'),
     case('--fis is a folder', 'run --course ok.yaml --fis adir', 'adir'),
     case('empty --fis', 'run --course ok.yaml --fis empty.fis', 'empty.fis'),
+    # A law's option given to another law is refused (issue 17: it was silently ignored).
+    case(
+        '--fis with pure pursuit',
+        'run --course ok.yaml --law pure_pursuit --fis one_input.fis',
+        'error: --fis: is a parameter of law hrbr_fuzzy, not of pure_pursuit',
+    ),
+    case(
+        '--lookahead-distance with the fuzzy law',
+        'run --course ok.yaml --law hrbr_fuzzy --lookahead-distance 0.3',
+        'error: --lookahead-distance: is a parameter of law pure_pursuit, not of hrbr_fuzzy',
+    ),
+    case(
+        '--law-params of another law',
+        'run --course ok.yaml --law hrbr_fuzzy --law-params pp_params.yaml',
+        'pp_params.yaml: law: the file is for law pure_pursuit, not hrbr_fuzzy',
+    ),
+    case(
+        '--law-params unknown key',
+        'run --course ok.yaml --law-params bad_params.yaml',
+        "bad_params.yaml: 'lookahead' is not a parameter of law pure_pursuit",
+    ),
+    case(
+        '--law-params NaN value',
+        'run --course ok.yaml --law-params nan_params.yaml',
+        'nan_params.yaml: law pure_pursuit: lookahead_distance must be in [0.01, 10.0] m',
+    ),
+    case(
+        '--law-params not a mapping',
+        'run --course ok.yaml --law pure_pursuit --law-params list_params.yaml',
+        'list_params.yaml: must be a mapping of parameter names to values',
+    ),
+    case('--law-params missing', 'run --course ok.yaml --law-params nosuch.yaml', 'nosuch.yaml'),
+    case(
+        'compare --fis without the fuzzy law',
+        'compare --laws pure_pursuit --fis one_input.fis --out cmp --quick',
+        'error: --fis: is a parameter of law hrbr_fuzzy, not of pure_pursuit',
+    ),
     case(
         '--rate 0', 'run --course ok.yaml --rate 0', 'error: --rate: must be a finite number > 0'
     ),

@@ -7,7 +7,8 @@ import re
 
 import pytest
 
-from hrbr_fuzzy_nav.control.settings import CONTROLLER_SETTINGS_SCHEMA, SettingSpec
+from hrbr_fuzzy_nav.control.settings import controller_settings_schema
+from hrbr_fuzzy_nav.schema import ParamSpec
 
 README = Path(__file__).resolve().parents[2] / 'README.md'
 
@@ -27,7 +28,7 @@ def _table(title: str) -> dict[str, list[str]]:
     return rows
 
 
-def _default_text(spec: SettingSpec) -> str:
+def _default_text(spec: ParamSpec) -> str:
     if isinstance(spec.default, bool):
         return 'true' if spec.default else 'false'
     if isinstance(spec.default, str):
@@ -35,8 +36,8 @@ def _default_text(spec: SettingSpec) -> str:
     return f'{spec.default:g}'
 
 
-@pytest.mark.parametrize('spec', CONTROLLER_SETTINGS_SCHEMA, ids=lambda s: s.name)
-def test_every_controller_parameter_is_in_the_table_with_its_default(spec: SettingSpec) -> None:
+@pytest.mark.parametrize('spec', controller_settings_schema(), ids=lambda s: s.name)
+def test_every_controller_parameter_is_in_the_table_with_its_default(spec: ParamSpec) -> None:
     rows = _table('**Controller parameters**')
     assert spec.name in rows, f'README: {spec.name} missing from the controller table'
     default = rows[spec.name][2]
@@ -44,7 +45,7 @@ def test_every_controller_parameter_is_in_the_table_with_its_default(spec: Setti
 
 
 def test_every_evaluator_parameter_is_in_the_table() -> None:
-    from hrbr_fuzzy_nav.ros.evaluator_node import EVALUATOR_SETTINGS_SCHEMA
+    from hrbr_fuzzy_nav.evaluation.settings import EVALUATOR_SETTINGS_SCHEMA
 
     rows = _table('**Evaluator parameters**')
     assert {s.name for s in EVALUATOR_SETTINGS_SCHEMA} == set(rows)

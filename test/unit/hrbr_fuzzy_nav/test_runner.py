@@ -13,7 +13,6 @@ from hrbr_fuzzy_nav.cli import main
 from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
 from hrbr_fuzzy_nav.geometry.course import list_courses, load_course
 from hrbr_fuzzy_nav.metrics import Trajectory, score
-from hrbr_fuzzy_nav.params import LAW_NAMES
 from hrbr_fuzzy_nav.runner import TRACE_COLUMNS
 
 SHIPPED = [course.name for course in list_courses()]
@@ -30,7 +29,7 @@ def test_the_six_courses_are_shipped() -> None:
     }
 
 
-@pytest.mark.parametrize('law', LAW_NAMES)
+@pytest.mark.parametrize('law', ['hrbr_fuzzy', 'pure_pursuit'])
 @pytest.mark.parametrize('course', SHIPPED)
 def test_both_laws_complete_every_shipped_course(law: str, course: str) -> None:
     result = execute_run(RunSpec(course_name=course, law=law))

@@ -37,7 +37,7 @@ def test_local_and_dask_executors_give_identical_results() -> None:
     specs = [
         base,
         replace(base, law='hrbr_fuzzy', course_name='step_3m'),
-        replace(base, model='dynamic', lookahead_distance=0.6),
+        replace(base, model='dynamic').with_law_values(lookahead_distance=0.6),
     ]
     with local_executor(2) as executor:
         local = run_specs(specs, executor)

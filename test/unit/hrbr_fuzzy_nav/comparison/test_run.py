@@ -101,7 +101,8 @@ def test_compare_fis_drives_the_fuzzy_runs_and_is_named(tmp_path: Path) -> None:
     rmse = {r['law']: r['metrics']['rmse_m'] for r in table['runs']}
 
     def alone(law: str, fis: Path | None) -> float:
-        spec = RunSpec('step_3m', law, fis_path=None if fis is None else str(fis))
+        values = () if fis is None else (('fis_file', str(fis)),)
+        spec = RunSpec('step_3m', law, law_values=values)
         return execute_run(spec).score.rmse_m
 
     # The fuzzy row is the tuned controller's run (which differs from the shipped one's);
@@ -113,8 +114,12 @@ def test_compare_fis_drives_the_fuzzy_runs_and_is_named(tmp_path: Path) -> None:
 
 def test_compare_without_fis_names_the_shipped_controller() -> None:
     settings = CompareSettings(courses=('step_3m',))
-    assert settings.base_spec('step_3m', 'hrbr_fuzzy').fis_path is None
+    assert settings.base_spec('step_3m', 'hrbr_fuzzy').law_value('fis_file') == ''
     assert 'config/fuzzy/hrbr_fuzzy.fis' in settings.fis_label
-    with_fis = CompareSettings(courses=('step_3m',), fis_path='x.fis')
-    assert with_fis.base_spec('step_3m', 'pure_pursuit').fis_path is None
-    assert with_fis.base_spec('step_3m', 'hrbr_fuzzy').fis_path == str(Path('x.fis').resolve())
+    with_fis = CompareSettings(
+        courses=('step_3m',), law_values=(('hrbr_fuzzy', (('fis_file', 'x.fis'),)),)
+    )
+    assert with_fis.fis_path == 'x.fis'
+    assert with_fis.base_spec('step_3m', 'pure_pursuit').law_values == ()
+    fuzzy = with_fis.base_spec('step_3m', 'hrbr_fuzzy')
+    assert dict(fuzzy.law_values)['fis_file'] == str(Path('x.fis').resolve())

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hrbr_fuzzy_nav.control.geofence import Geofence
-from hrbr_fuzzy_nav.control.laws import make_law
 from hrbr_fuzzy_nav.control.ramp import SpeedRamp
+from hrbr_fuzzy_nav.control.registry import law_params, make_law
 from hrbr_fuzzy_nav.control.settings import ControllerSettings, build_controller
 from hrbr_fuzzy_nav.control.supervisor import (
     STOP_COMMAND,
@@ -20,7 +20,6 @@ from hrbr_fuzzy_nav.control.supervisor import (
 )
 from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.geometry.placement import compose
-from hrbr_fuzzy_nav.params import LawParams
 from hrbr_fuzzy_nav.types import Command, Pose2D, TrackingErrors
 
 LINE = np.array([[0.0, 0.0], [10.0, 0.0]])
@@ -28,7 +27,7 @@ START = Pose2D(0.0, 0.0, 0.0)
 
 
 def _supervisor(**options: object) -> Supervisor:
-    law = make_law('pure_pursuit', LawParams())
+    law = make_law(law_params('pure_pursuit'))
     return Supervisor(law, LINE, odom_timeout_s=0.5, **options)  # type: ignore[arg-type]
 
 

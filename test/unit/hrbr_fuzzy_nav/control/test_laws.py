@@ -7,13 +7,20 @@ import math
 import numpy as np
 import pytest
 
+from hrbr_fuzzy_nav.control import registry
+from hrbr_fuzzy_nav.control.base import PathTracker
 from hrbr_fuzzy_nav.control.fuzzy import CompiledFis, load_shipped_controller
-from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw, make_law
 from hrbr_fuzzy_nav.errors import ControlError, ParamError
-from hrbr_fuzzy_nav.params import LAW_NAMES, LawParams
+from hrbr_fuzzy_nav.laws.hrbr_fuzzy import HrbrFuzzyLaw
+from hrbr_fuzzy_nav.laws.pure_pursuit import PurePursuitLaw
 from hrbr_fuzzy_nav.types import Pose2D
 
 LINE = np.array([[0.0, 0.0], [5.0, 0.0]])
+LAW_NAMES = ('hrbr_fuzzy', 'pure_pursuit')
+
+
+def make_law(name: str) -> PathTracker:
+    return registry.make_law(registry.law_params(name))
 
 
 @pytest.mark.parametrize('name', LAW_NAMES)
@@ -23,7 +30,9 @@ def test_make_law_builds_each_named_law(name: str) -> None:
 
 
 def test_make_law_refuses_an_unknown_name() -> None:
-    with pytest.raises(ParamError, match="law must be one of hrbr_fuzzy, pure_pursuit, got 'pid'"):
+    with pytest.raises(
+        ParamError, match=r"unknown law 'pid' \(registered: hrbr_fuzzy, pure_pursuit"
+    ):
         make_law('pid')
 
 
@@ -49,7 +58,7 @@ def test_left_of_the_line_both_laws_turn_right(name: str) -> None:
 
 
 def test_fuzzy_law_output_is_the_saturated_fis_output() -> None:
-    law = HrbrFuzzyLaw(LawParams(max_angular_velocity=1.0))
+    law = HrbrFuzzyLaw(registry.law_params('hrbr_fuzzy', {'max_angular_velocity': 1.0}))
     law.reset(LINE)
     command = law.step(Pose2D(1.0, 1.5, 0.0), 0.0)
     fis = CompiledFis(load_shipped_controller())
@@ -62,7 +71,7 @@ def test_fuzzy_law_output_is_the_saturated_fis_output() -> None:
 
 
 def test_pure_pursuit_law_reports_the_lookahead_point_as_aim_point() -> None:
-    law = PurePursuitLaw(LawParams(lookahead_distance=0.5))
+    law = PurePursuitLaw(registry.law_params('pure_pursuit', {'lookahead_distance': 0.5}))
     law.reset(LINE)
     law.step(Pose2D(1.0, 0.0, 0.0), 0.0)
     assert law.diagnostics.aim_point == pytest.approx((1.5, 0.0))
@@ -98,8 +107,10 @@ def test_step_before_reset_and_diagnostics_before_step_raise(name: str) -> None:
 
 
 def test_textbook_pure_pursuit_scales_the_turn_rate_with_speed() -> None:
-    matlab = PurePursuitLaw(LawParams(linear_velocity=1.5))
-    textbook = PurePursuitLaw(LawParams(linear_velocity=1.5, use_textbook_pure_pursuit=True))
+    matlab = PurePursuitLaw(registry.law_params('pure_pursuit', speed_mps=1.5))
+    textbook = PurePursuitLaw(
+        registry.law_params('pure_pursuit', {'use_textbook_pure_pursuit': True}, speed_mps=1.5)
+    )
     for law in (matlab, textbook):
         law.reset(LINE)
     pose = Pose2D(1.0, 0.2, 0.0)

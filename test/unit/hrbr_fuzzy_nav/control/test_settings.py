@@ -7,9 +7,9 @@ from pathlib import Path
 import pytest
 
 from hrbr_fuzzy_nav.control.settings import (
-    CONTROLLER_SETTINGS_SCHEMA,
     ControllerSettings,
     build_controller,
+    controller_settings_schema,
 )
 from hrbr_fuzzy_nav.control.supervisor import Status
 from hrbr_fuzzy_nav.errors import CourseError, FisError, ParamError
@@ -17,19 +17,21 @@ from hrbr_fuzzy_nav.errors import CourseError, FisError, ParamError
 
 def test_schema_defaults_equal_the_snapshot_defaults() -> None:
     defaults = ControllerSettings().as_mapping()
-    assert {spec.name: spec.default for spec in CONTROLLER_SETTINGS_SCHEMA} == defaults
+    assert {spec.name: spec.default for spec in controller_settings_schema()} == defaults
 
 
 def test_paper_operating_point_is_the_default() -> None:
     s = ControllerSettings()
-    assert (s.linear_velocity, s.max_angular_velocity) == (0.0, 4.0)  # 0: the course's speed
-    assert (s.lookahead_distance, s.far_point_k, s.odom_timeout) == (0.5, 0.95, 0.5)
+    law = s.law_values
+    assert (s.linear_velocity, law['max_angular_velocity']) == (0.0, 4.0)  # 0: the course's
+    assert (law['lookahead_distance'], law['far_point_k'], s.odom_timeout) == (0.5, 0.95, 0.5)
 
 
 @pytest.mark.parametrize(
     ('values', 'needle'),
     [
         ({'law': 'pid'}, 'law must be one of hrbr_fuzzy, pure_pursuit'),
+        ({'lookahead_distance': 0.0}, 'lookahead_distance must be in [0.01, 10.0] m'),
         ({'linear_velocity': 3.0}, 'linear_velocity must be in [0.0, 2.0]'),
         ({'odom_timeout': 0.0}, 'odom_timeout must be in'),
         ({'control_rate': -1.0}, 'control_rate must be in'),
@@ -86,4 +88,4 @@ def test_build_controller_names_the_fis_parameter(tmp_path: Path) -> None:
     bad = tmp_path / 'bad.fis'
     bad.write_text('[System]\nName=broken\n', encoding='utf-8')
     with pytest.raises(FisError, match=r'^fis_file: '):
-        build_controller(ControllerSettings(fis_file=str(bad)))
+        build_controller(ControllerSettings().with_values({'fis_file': str(bad)}))

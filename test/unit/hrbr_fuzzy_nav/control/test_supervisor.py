@@ -34,7 +34,12 @@ class ScriptedLaw:
         self.resets += 1
         self.start_at_nearest = start_at_nearest
 
-    def step(self, pose: Pose2D, t_s: float) -> Command:
+    def step(
+        self,
+        pose: Pose2D,
+        t_s: float,
+        twist: Command | None = None,  # noqa: ARG002 - the scripted law needs none
+    ) -> Command:
         if self.fail:
             msg = 'pose rejected'
             raise ControlError(msg)

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from hrbr_fuzzy_nav.control.base import LawParams
 from hrbr_fuzzy_nav.control.fuzzy import FuzzySystem, load_shipped_controller
-from hrbr_fuzzy_nav.control.laws import HrbrFuzzyLaw, PurePursuitLaw
+from hrbr_fuzzy_nav.control.registry import law_params
+from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.geometry.random_courses import random_course
-from hrbr_fuzzy_nav.params import LawParams
-from hrbr_fuzzy_nav.runner import run_course
-from hrbr_fuzzy_nav.tuning.batch import run_batch
+from hrbr_fuzzy_nav.runner import run_law
+from hrbr_fuzzy_nav.tuning.batch import run_batch, run_one_by_one
 from hrbr_fuzzy_nav.tuning.batch_plant import BatchKinematic
 from hrbr_fuzzy_nav.tuning.vector import FisVector
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
@@ -57,6 +58,41 @@ def _fuzzy_candidates() -> list[tuple[FuzzySystem, float]]:
     return out
 
 
+def _candidates(law: str, speed_mps: float) -> list[LawParams]:
+    if law == 'hrbr_fuzzy':
+        return [
+            law_params(law, {'far_point_k': k}, speed_mps=speed_mps, attachments={'fis_file': s})
+            for s, k in _fuzzy_candidates()
+        ]
+    return [
+        law_params(law, {'far_point_k': k, 'lookahead_distance': d}, speed_mps=speed_mps)
+        for k, d in ((0.95, 0.5), (0.9, 0.3), (0.95, 1.2), (0.8, 2.5))
+    ]
+
+
+def test_the_one_by_one_backend_gives_the_batched_result() -> None:
+    # The fallback for a law without a batched form: the same numbers, within 1e-9.
+    course = load_course('step_3m')
+    for law in ('hrbr_fuzzy', 'pure_pursuit'):
+        candidates = _candidates(law, course.speed_mps)
+        plants = list(PLANTS)
+        batched = run_batch(course, candidates, plants, record=True)
+        single = run_one_by_one(course, candidates, plants, record=True)
+        for name in ('rmse_m', 'max_error_m', 'cct_s', 'completion_time_s', 'path_length_m'):
+            np.testing.assert_allclose(getattr(single, name), getattr(batched, name), atol=TOL)
+        assert single.completed.tolist() == batched.completed.tolist()
+        assert single.n_scored.tolist() == batched.n_scored.tolist()
+        for i, steps in enumerate(batched.n_scored):  # after its end a run is not scored
+            np.testing.assert_allclose(single.x_m[i, :steps], batched.x_m[i, :steps], atol=TOL)
+
+
+def test_a_batch_is_one_law_at_one_speed() -> None:
+    course = load_course('step_3m')
+    mixed = [law_params('hrbr_fuzzy'), law_params('pure_pursuit')]
+    with pytest.raises(ParamError, match='one law at one speed'):
+        run_batch(course, mixed, [KinematicParams(), KinematicParams()])
+
+
 @pytest.mark.parametrize('course_name', ['line_offset_1m', 'step_3m', 'course1_figure8', 'rand'])
 @pytest.mark.parametrize('law', ['hrbr_fuzzy', 'pure_pursuit'])
 def test_batch_equals_one_by_one_runs(law: str, course_name: str) -> None:
@@ -72,38 +108,11 @@ def _check_batch_equals_one_by_one_runs(
     law: str, course_name: str, plant_set: tuple[KinematicParams, ...]
 ) -> None:
     course = random_course(3, legs=3) if course_name == 'rand' else load_course(course_name)
-    systems: list[FuzzySystem] = []
-    if law == 'hrbr_fuzzy':
-        fuzzy = _fuzzy_candidates()
-        systems = [s for s, _ in fuzzy]
-        ks = [k for _, k in fuzzy]
-        lookaheads = [0.5] * len(fuzzy)
-    else:
-        ks = [0.95, 0.9, 0.95, 0.8]
-        lookaheads = [0.5, 0.3, 1.2, 2.5]
-    plants = [plant_set[i % len(plant_set)] for i in range(len(ks))]
-    batch = run_batch(
-        course,
-        law=law,
-        plants=plants,
-        systems=systems or None,
-        far_point_k=ks,
-        lookahead_distance=lookaheads,
-        record=True,
-    )
+    candidates = _candidates(law, course.speed_mps)
+    plants = [plant_set[i % len(plant_set)] for i in range(len(candidates))]
+    batch = run_batch(course, candidates, plants, record=True)
     for i, plant in enumerate(plants):
-        params = LawParams(far_point_k=ks[i], lookahead_distance=lookaheads[i])
-        tracker = (
-            HrbrFuzzyLaw(params, fis=systems[i]) if law == 'hrbr_fuzzy' else PurePursuitLaw(params)
-        )
-        one = run_course(
-            course,
-            tracker,
-            KinematicJackal(params=plant),
-            speed_mps=course.speed_mps,
-            max_angular_velocity=4.0,
-            far_point_k=ks[i],
-        )
+        one = run_law(course, candidates[i], KinematicJackal(params=plant))
         steps = one.trace.shape[0]
         assert batch.n_scored[i] == one.score.n_scored == steps
         for column, values in (
@@ -151,7 +160,7 @@ def test_abort_stops_a_run_that_leaves_the_course() -> None:
     course = load_course('course1_figure8')
     good = KinematicParams(use_wheel_saturation=False)
     bad = KinematicParams(use_wheel_saturation=False, turn_gain=0.05)  # barely turns
-    result = run_batch(course, law='hrbr_fuzzy', plants=[good, bad], abort_error_m=1.5)
+    result = run_batch(course, [law_params('hrbr_fuzzy')], [good, bad], abort_error_m=1.5)
     assert result.completed.tolist() == [True, False]
     assert result.aborted.tolist() == [False, True]
     # The aborted run was stopped where it first left the course by more than 1.5 m.

@@ -8,6 +8,7 @@ import pytest
 
 from hrbr_fuzzy_nav.cli import main
 from hrbr_fuzzy_nav.control.fuzzy import load_shipped_controller
+from hrbr_fuzzy_nav.control.registry import law_params
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.tuning.sensitivity import PLANT_FACTORS, run_sensitivity
 from hrbr_fuzzy_nav.tuning.vector import FisVector
@@ -18,10 +19,9 @@ PRESET = KinematicParams(use_wheel_saturation=False, speed_gain=0.76, delay_s=0.
 
 def test_morris_screen_covers_every_factor_and_is_seeded() -> None:
     kwargs = {
-        'law': 'hrbr_fuzzy',
+        'base': law_params('hrbr_fuzzy'),
         'courses': [load_course('step_3m')],
         'preset': PRESET,
-        'system': load_shipped_controller(),
         'samples': 2,
         'method': 'morris',
     }

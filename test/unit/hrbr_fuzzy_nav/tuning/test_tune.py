@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from hrbr_fuzzy_nav.cli import main
-from hrbr_fuzzy_nav.control.fuzzy import format_fis, load_shipped_controller, read_fis
+from hrbr_fuzzy_nav.control.fuzzy import format_fis, read_fis
+from hrbr_fuzzy_nav.control.registry import law_params
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, tune
 from hrbr_fuzzy_nav.tuning.objective import plant_variants
@@ -21,11 +22,10 @@ PRESET = KinematicParams(use_wheel_saturation=False, speed_gain=0.76, delay_s=0.
 
 def _problem(law: str, seed: int, budget: int = 60) -> TuneProblem:
     return TuneProblem(
-        law=law,
+        base=law_params(law),
         courses=(load_course('step_3m'), load_course('line_offset_1m')),
         kinematic=PRESET,
         variants=plant_variants(2),
-        system=load_shipped_controller(),
         budget=budget,
         seed=seed,
         popsize=6,
@@ -50,7 +50,7 @@ def test_the_same_seed_gives_the_same_result_bit_for_bit() -> None:
 def test_pure_pursuit_tunes_its_lookahead() -> None:
     result = tune(_problem('pure_pursuit', seed=1, budget=100))
     assert result.system is None
-    assert 0.125 <= result.lookahead_distance <= 2.0
+    assert 0.125 <= result.params.number('lookahead_distance') <= 2.0
     assert result.cost_best <= result.cost_nominal
 
 
@@ -105,7 +105,8 @@ def test_the_tune_command_writes_a_fis_that_fis_eval_loads(
 @pytest.mark.parametrize(
     ('argv', 'needle'),
     [
-        (['--law', 'hrbr_fuzzy', '-o', 'x.yaml'], '-o: hrbr_fuzzy writes a .fis file'),
+        (['--law', 'hrbr_fuzzy', '-o', 'x.json'], '-o: hrbr_fuzzy writes a .fis or .yaml file'),
+        (['--law', 'pure_pursuit', '--fis', 'x.fis', '-o', 'x.yaml'], '--fis: is a parameter of'),
         (['--law', 'pure_pursuit', '-o', 'x.fis'], '-o: pure_pursuit writes a .yaml file'),
         (['-o', 'x.fis', '--budget', '0'], '--budget: must be >= 1'),
         (['-o', 'x.fis', '--budget', '5'], 'too small for one generation'),
@@ -138,7 +139,7 @@ def test_closed_loop_refuses_an_unreadable_fis_before_starting(
 @pytest.mark.slow
 def test_tuning_on_the_dynamic_model_runs_one_by_one() -> None:
     problem = TuneProblem(
-        law='pure_pursuit',
+        base=law_params('pure_pursuit'),
         courses=(load_course('step_3m'),),
         model='dynamic',
         dynamic=JackalParams(),

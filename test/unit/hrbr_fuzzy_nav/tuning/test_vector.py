@@ -9,8 +9,11 @@ import numpy as np
 import pytest
 
 from hrbr_fuzzy_nav.control.fuzzy import CompiledFis, load_shipped_controller, read_fis, write_fis
+from hrbr_fuzzy_nav.control.registry import law_params
+from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.tuning.batch_laws import BatchFis
-from hrbr_fuzzy_nav.tuning.vector import K_HIGH, K_LOW, FisVector, LookaheadVector
+from hrbr_fuzzy_nav.tuning.space import law_space
+from hrbr_fuzzy_nav.tuning.vector import K_HIGH, K_LOW, FisVector
 
 SHIPPED = load_shipped_controller()
 
@@ -84,10 +87,31 @@ def test_the_far_point_and_lookahead_coordinates_are_bounded() -> None:
     assert space.far_point(end) == pytest.approx(K_LOW)
     end[-1] = 5.0  # clipped to the box
     assert space.far_point(end) == pytest.approx(K_HIGH)
-    pursuit = LookaheadVector(0.5)
-    assert pursuit.decode([0.0]) == 0.5
-    assert pursuit.decode([-1.0]) == pytest.approx(0.125)
-    assert pursuit.decode([1.0]) == pytest.approx(2.0)
+    pursuit = law_space(law_params('pure_pursuit'))
+    assert pursuit.names == ['lookahead_distance']
+    assert pursuit.decode([0.0]).number('lookahead_distance') == 0.5
+    assert pursuit.decode([-1.0]).number('lookahead_distance') == 0.125
+    assert pursuit.decode([1.0]).number('lookahead_distance') == 2.0
+    # L_d = L⁰ · 4^x bit for bit, as pure pursuit was tuned before the law registry.
+    for x in (-0.73, 0.1, 0.42):
+        assert pursuit.decode([x]).number('lookahead_distance') == 0.5 * 4.0**x
+    assert pursuit.decode([9.0]).number('lookahead_distance') == 2.0  # clipped to the box
+
+
+def test_the_fuzzy_space_attaches_the_decoded_system_and_k() -> None:
+    space = law_space(law_params('hrbr_fuzzy'), tune_far_point=True)
+    x = np.random.default_rng(5).uniform(-0.5, 0.5, space.dimension)
+    record = space.decode(x)
+    reference = FisVector(SHIPPED, tune_far_point=True)
+    assert record.far_point_k == reference.far_point(x)
+    assert record.attachments['fis_file'] == reference.decode(x)
+
+
+def test_a_law_without_tunable_parameters_is_refused() -> None:
+    from hrbr_fuzzy_nav.tuning.space import SchemaSpace
+
+    with pytest.raises(ParamError, match='declares no tunable parameter'):
+        SchemaSpace(law_params('hrbr_fuzzy'))
 
 
 def test_a_decoded_system_round_trips_through_a_fis_file(tmp_path: Path) -> None:

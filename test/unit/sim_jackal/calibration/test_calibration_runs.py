@@ -18,11 +18,10 @@ import pytest
 from rosbags.typesys import Stores, get_typestore
 
 from hrbr_fuzzy_nav.cli import main
-from hrbr_fuzzy_nav.control.laws import make_law
+from hrbr_fuzzy_nav.control.registry import law_params
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
 from hrbr_fuzzy_nav.geometry.course import load_course
-from hrbr_fuzzy_nav.params import LawParams
-from hrbr_fuzzy_nav.runner import run_course
+from hrbr_fuzzy_nav.runner import run_law
 from sim_jackal.calibration.fit import fit_runs
 from sim_jackal.calibration.runs import load_manifest, load_runs
 from sim_jackal.errors import SimConfigError
@@ -104,14 +103,8 @@ def _odometry_cdr(  # noqa: PLR0917 - one message's fields
 
 def _plant_trace(plant: KinematicParams, law: str, course_name: str) -> tuple[FloatArray, ...]:
     course = load_course(course_name)
-    params = LawParams(linear_velocity=course.speed_mps)
-    result = run_course(
-        course,
-        make_law(law, params),
-        KinematicJackal(params=plant),
-        speed_mps=course.speed_mps,
-        max_angular_velocity=params.max_angular_velocity,
-        far_point_k=params.far_point_k,
+    result = run_law(
+        course, law_params(law, speed_mps=course.speed_mps), KinematicJackal(params=plant)
     )
     rng = np.random.default_rng(7)
     noise = rng.normal(0.0, POSE_NOISE_M, size=(result.trace.shape[0], 2))
