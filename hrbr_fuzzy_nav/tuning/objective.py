@@ -27,7 +27,6 @@ model runs one by one (:func:`hrbr_fuzzy_nav.runner.run_course`).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -285,15 +284,3 @@ def evaluate_task(task: EvalTask) -> RunMetrics:
             task.abort_error_m,
         )
     return evaluate_dynamic(task.course, task.law, task.candidates, task.plants)  # type: ignore[arg-type]
-
-
-def mean_cost(costs: FloatArray) -> FloatArray:
-    """Return each candidate's cost: the mean over its runs (all axes but the first)."""
-    flat = costs.reshape(costs.shape[0], -1)
-    result: FloatArray = np.mean(flat, axis=1)
-    return result
-
-
-def finite_or(value: float, fallback: float) -> float:
-    """Return ``value`` if finite, else ``fallback``."""
-    return value if math.isfinite(value) else fallback

@@ -44,7 +44,7 @@ start of the fit says otherwise (a dynamic start keeps its own ``odometry_model`
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 import math
 import time
 from typing import TYPE_CHECKING, Literal
@@ -607,8 +607,3 @@ def leave_one_out(
         names = ', '.join(run.name for run in rest)
         out.append((fit, compare_run(held_out, fit.params, label=f'{model} fitted on {names}')))
     return out
-
-
-def field_names(params: VehicleParams) -> list[str]:
-    """The field names of a parameter object, in declaration order."""
-    return [item.name for item in fields(params)]
