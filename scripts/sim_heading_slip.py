@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from hrbr_fuzzy_nav.control.laws import make_law
-from hrbr_fuzzy_nav.evaluation.replay import read_bag
+from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 from hrbr_fuzzy_nav.params import LawParams
 from hrbr_fuzzy_nav.runner import run_course
 from hrbr_fuzzy_nav.types import FloatArray, Pose2D

@@ -242,7 +242,8 @@ def _number(value: object) -> str:
 
 
 def _plot(course: str, results: Sequence[ClosedLoopResult], out_path: Path, *, model: str) -> None:
-    from hrbr_fuzzy_nav.evaluation.replay import plot_run, read_bag  # noqa: PLC0415
+    from hrbr_fuzzy_nav.evaluation.bag_plot import plot_run  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag  # noqa: PLC0415 - keeps --help fast
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 

@@ -20,7 +20,7 @@ from hrbr_fuzzy_nav.commands.outputs import check_output_file
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
-    from hrbr_fuzzy_nav.evaluation.replay import BagData
+    from hrbr_fuzzy_nav.evaluation.bag_reader import BagData
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.metrics import Score
 
@@ -145,7 +145,7 @@ def course_mismatch(bag: BagData, course: Course) -> str:
 
 def score_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav score``."""
-    from hrbr_fuzzy_nav.evaluation.replay import (  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.evaluation.bag_score import (  # noqa: PLC0415 - keeps --help fast
         resolve_placement,
         score_bag,
     )
@@ -186,7 +186,7 @@ def score_command(args: argparse.Namespace) -> int:
     ):
         print(f'warning: {warning}', file=sys.stderr)
     if args.plot is not None:
-        from hrbr_fuzzy_nav.evaluation.replay import plot_run  # noqa: PLC0415
+        from hrbr_fuzzy_nav.evaluation.bag_plot import plot_run  # noqa: PLC0415 - with --plot
         from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
         law = bag.law or 'law not recorded'

@@ -10,7 +10,7 @@ schemas, so ``ros2 bag info``, ``ros2 bag play`` and Foxglove open it.
 Crash safety. rosbags keeps the open MCAP chunk in memory (up to 1 MiB) and writes the summary
 only on close. Here chunks are closed at :data:`CHUNK_SIZE_BYTES` and on :meth:`BagRecorder.flush`
 and handed to the operating system at once, so a process killed mid-run leaves an MCAP file
-without a summary whose complete chunks :func:`hrbr_fuzzy_nav.evaluation.replay.read_bag` still
+without a summary whose complete chunks :func:`hrbr_fuzzy_nav.evaluation.bag_reader.read_bag` still
 scores. :meth:`BagRecorder.close` (also run when the ``with`` block exits by an exception) writes
 the summary and ``metadata.yaml``, so every orderly exit leaves a complete bag.
 """

@@ -5,7 +5,7 @@ the controller's course and status and ``/clock``, and writes them with
 :class:`~hrbr_fuzzy_nav.evaluation.recorder.BagRecorder`. Recording stops when the controller's
 status says ``complete`` or at ``time_limit`` (simulated/odometry time since the first odometry
 message); then the bag is closed, scored from disk by
-:func:`~hrbr_fuzzy_nav.evaluation.replay.score_bag` (the same code that scores a bag from a real
+:func:`~hrbr_fuzzy_nav.evaluation.bag_score.score_bag` (the same code that scores a bag from a real
 robot) and ``score.json`` (and ``score.png`` with ``plot``) is written beside it. On SIGINT or
 SIGTERM the bag is closed readable and ``score.json`` marks the run incomplete.
 
@@ -280,7 +280,7 @@ class EvaluatorNode(Node):
             'course_frame': str(self.values['course_frame']),
         }
         try:
-            from hrbr_fuzzy_nav.evaluation.replay import (  # noqa: PLC0415
+            from hrbr_fuzzy_nav.evaluation.bag_score import (  # noqa: PLC0415 - rosbags, mcap
                 resolve_placement,
                 score_bag,
             )
@@ -312,7 +312,8 @@ class EvaluatorNode(Node):
         return result
 
     def _plot(self) -> None:
-        from hrbr_fuzzy_nav.evaluation.replay import plot_run, read_bag  # noqa: PLC0415
+        from hrbr_fuzzy_nav.evaluation.bag_plot import plot_run  # noqa: PLC0415 - only to plot
+        from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag  # noqa: PLC0415 - rosbags, mcap
         from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
         run = plot_run(

@@ -607,7 +607,7 @@ def calibrate_from_bag(
 ) -> CalibrationResult:
     """Fit the kinematic model to the odometry and commands of a bag (a real robot's run).
 
-    The bag is read with :func:`hrbr_fuzzy_nav.evaluation.replay.read_bag`; time 0 is the first
+    The bag is read with :func:`hrbr_fuzzy_nav.evaluation.bag_reader.read_bag`; time 0 is the first
     odometry sample (commands given before it act from time 0). The response is
     :func:`pose_rates` of the odometry poses, compared with the same differences of the
     kinematic model's poses.
@@ -625,7 +625,7 @@ def calibrate_from_bag(
         BagInputError: the bag cannot be used (from ``read_bag``).
         SimConfigError: the bag has no command topic, or too few samples.
     """
-    from hrbr_fuzzy_nav.evaluation.replay import read_bag  # noqa: PLC0415 - the bag layer
+    from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag  # noqa: PLC0415 - the bag layer
 
     bag = read_bag(path, odom_topic=odom_topic, cmd_topic=cmd_topic)
     if bag.commands is None or len(bag.commands) == 0:

@@ -13,7 +13,7 @@ Relative ``bag`` and ``course`` paths are resolved **relative to the manifest fi
 that is not a file there is looked up among the shipped courses), so a manifest can be used
 from any working directory.
 
-Each bag is read with :func:`hrbr_fuzzy_nav.evaluation.replay.read_bag` and classified:
+Each bag is read with :func:`hrbr_fuzzy_nav.evaluation.bag_reader.read_bag` and classified:
 
 * ``timed``: every sample carries a new pose and the stamps increase (a proper recording of
   the robot's odometry). The time base is trusted; the twist is used when it is filled.
@@ -360,7 +360,7 @@ def load_run(entry: RunEntry) -> RealRun:
         SimConfigError: the course or the bag cannot be used, or the run cannot be fitted (too
             short, no motion, a single pose); the message names the manifest entry and the field.
     """
-    from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415 - the bag layer
+    from hrbr_fuzzy_nav.evaluation.bag_score import score_bag  # noqa: PLC0415 - the bag layer
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
 
     where = str(entry.manifest)

@@ -45,7 +45,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from hrbr_fuzzy_nav.closed_loop import NodeProcess
-from hrbr_fuzzy_nav.evaluation.replay import read_bag
+from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
 from hrbr_fuzzy_nav.geometry.course import load_course
 

@@ -13,7 +13,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
 from hrbr_fuzzy_nav.closed_loop import run_closed_loop
-from hrbr_fuzzy_nav.evaluation.replay import read_bag
+from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
 
 if TYPE_CHECKING:

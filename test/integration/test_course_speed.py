@@ -14,7 +14,7 @@ import pytest
 
 from hrbr_fuzzy_nav.closed_loop import run_closed_loop
 from hrbr_fuzzy_nav.errors import CourseError
-from hrbr_fuzzy_nav.evaluation.replay import read_bag
+from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
 
 if TYPE_CHECKING:

@@ -24,7 +24,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
 from std_msgs.msg import Float64MultiArray, String
 
-from hrbr_fuzzy_nav.evaluation.replay import read_bag
+from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the checkout, for tools/
 from tools.reliability_report import record

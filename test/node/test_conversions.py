@@ -13,8 +13,8 @@ import pytest
 from rclpy.serialization import serialize_message
 
 from hrbr_fuzzy_nav.errors import ControlError
+from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
-from hrbr_fuzzy_nav.evaluation.replay import read_bag
 from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
 from hrbr_fuzzy_nav.ros.conversions import (
     command_to_twist,

@@ -7,8 +7,9 @@ from typing import TYPE_CHECKING
 
 import pytest
 
+from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
+from hrbr_fuzzy_nav.evaluation.bag_score import resolve_placement, score_bag
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
-from hrbr_fuzzy_nav.evaluation.replay import read_bag, resolve_placement, score_bag
 from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.geometry.placement import IDENTITY, placement_for_start, pose_to_mapping

@@ -13,8 +13,9 @@ from rosbags.rosbag2 import Reader, Writer
 from rosbags.typesys import Stores, get_typestore
 
 from hrbr_fuzzy_nav.errors import BagError, BagInputError, CourseError, InputError
+from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
+from hrbr_fuzzy_nav.evaluation.bag_score import score_bag
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
-from hrbr_fuzzy_nav.evaluation.replay import read_bag, score_bag
 from hrbr_fuzzy_nav.geometry.angles import quaternion_to_yaw
 from hrbr_fuzzy_nav.geometry.course import load_course, make_course
 from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score
@@ -33,7 +34,7 @@ from .bag_builders import (
 if TYPE_CHECKING:
     from pathlib import Path
 
-    from hrbr_fuzzy_nav.evaluation.replay import BagData
+    from hrbr_fuzzy_nav.evaluation.bag_reader import BagData
     from hrbr_fuzzy_nav.types import FloatArray
 
 
@@ -547,7 +548,7 @@ def test_bag_errors_are_bag_errors(tmp_path: Path) -> None:
 
 
 def test_log_timed_commands_move_onto_a_simulated_odometry_clock() -> None:
-    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+    from hrbr_fuzzy_nav.evaluation.alignment import to_odometry_clock
 
     # Odometry stamped in sim time 0, 0.02, 0.04 s but logged on a wall clock running 10x
     # faster from 1000 s; each command is logged 1 ms (wall) after the pose it answers, and one
@@ -556,13 +557,13 @@ def test_log_timed_commands_move_onto_a_simulated_odometry_clock() -> None:
     odom_header_s = np.array([0.0, 0.02, 0.04])
     cmd_log_s = np.array([999.999, 1000.001, 1000.003, 1000.0051])
     commands = CommandLog(t_s=cmd_log_s, linear_vel=np.ones(4), angular_vel=np.zeros(4))
-    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s)
+    moved = to_odometry_clock(commands, odom_log_s, odom_header_s)
     np.testing.assert_allclose(moved.t_s, [-0.001, 0.001, 0.021, 0.0411], atol=1e-9)
     np.testing.assert_array_equal(moved.linear_vel, commands.linear_vel)
 
 
 def test_in_simulation_commands_take_the_stamp_of_the_pose_they_answer() -> None:
-    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+    from hrbr_fuzzy_nav.evaluation.alignment import to_odometry_clock
 
     # Lockstep: sim time 0.02 s per sample, wall time anything; one command per sample. The
     # recorder logged the command answering sample 1 after sample 2, the one answering sample
@@ -573,16 +574,16 @@ def test_in_simulation_commands_take_the_stamp_of_the_pose_they_answer() -> None
     cmd_log_s = np.array([0.1, 2.1, 2.2, 3.1, 3.9, 5.1, 9.1, 9.2, 9.3])
     omega = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.0, 0.0, 0.0])
     commands = CommandLog(t_s=cmd_log_s, linear_vel=np.sign(omega), angular_vel=omega)
-    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
+    moved = to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
     np.testing.assert_allclose(moved.t_s[:7], odom_header_s[:7], atol=1e-12)
     assert np.all(np.diff(moved.t_s) >= 0.0)
     # Without /clock (a robot) the log time elapsed since the pose is kept.
-    kept = _to_odometry_clock(commands, odom_log_s, odom_header_s)
+    kept = to_odometry_clock(commands, odom_log_s, odom_header_s)
     assert kept.t_s[1] == pytest.approx(0.04 + 0.02)
 
 
 def test_lockstep_commands_logged_ahead_of_their_poses_still_take_their_stamps() -> None:
-    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+    from hrbr_fuzzy_nav.evaluation.alignment import to_odometry_clock
 
     # A loaded recorder: from sample 40 on its odometry subscription falls behind the command
     # one by up to 6 samples (seen in a lockstep run with both cores busy), and later it
@@ -597,14 +598,14 @@ def test_lockstep_commands_logged_ahead_of_their_poses_still_take_their_stamps()
     cmd_log_s = np.maximum.accumulate(cmd_log_s)
     omega = np.sin(0.1 * np.arange(n))
     commands = CommandLog(t_s=cmd_log_s, linear_vel=np.ones(n), angular_vel=omega)
-    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
+    moved = to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
     np.testing.assert_allclose(moved.t_s[:100], odom_header_s[:100], atol=1e-12)
 
 
 def test_commands_that_do_not_follow_the_samples_one_to_one_are_placed_near_their_log_time() -> (
     None
 ):
-    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+    from hrbr_fuzzy_nav.evaluation.alignment import to_odometry_clock
 
     # Two commands per sample (a free-running controller at twice the odometry rate): no
     # count matching; each stays on the sample logged before it, one swap repaired.
@@ -615,14 +616,14 @@ def test_commands_that_do_not_follow_the_samples_one_to_one_are_placed_near_thei
     commands = CommandLog(
         t_s=cmd_log_s, linear_vel=np.ones(10), angular_vel=np.linspace(0.0, 1.0, 10)
     )
-    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
+    moved = to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
     slots = np.rint(moved.t_s / 0.02).astype(int)
     assert np.all(np.abs(slots - np.floor(cmd_log_s)) <= 1)
     assert np.all(np.diff(slots) >= 0)
 
 
 def test_a_controller_slower_than_the_odometry_is_not_matched_by_count() -> None:
-    from hrbr_fuzzy_nav.evaluation.replay import _to_odometry_clock
+    from hrbr_fuzzy_nav.evaluation.alignment import to_odometry_clock
 
     # One command every third sample: matching the n-th command to the n-th sample would put
     # the tenth command at 0.18 s instead of 0.54 s.
@@ -630,5 +631,5 @@ def test_a_controller_slower_than_the_odometry_is_not_matched_by_count() -> None
     odom_header_s = np.linspace(0.0, 0.58, 30)
     cmd_log_s = np.linspace(0.5, 27.5, 10)
     commands = CommandLog(t_s=cmd_log_s, linear_vel=np.ones(10), angular_vel=np.zeros(10))
-    moved = _to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
+    moved = to_odometry_clock(commands, odom_log_s, odom_header_s, simulated=True)
     np.testing.assert_allclose(moved.t_s, 0.06 * np.arange(10), atol=1e-12)

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from hrbr_fuzzy_nav.cli import main
+from hrbr_fuzzy_nav.evaluation.bag_score import score_bag
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
-from hrbr_fuzzy_nav.evaluation.replay import score_bag
 
 from .bag_builders import ODOMETRY, TWIST, RecordedRun, record_run, twist_cdr
 
