@@ -13,6 +13,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
 from hrbr_fuzzy_nav.closed_loop import run_closed_loop
+from hrbr_fuzzy_nav.control.registry import law_names
 from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
 
@@ -28,12 +29,16 @@ LATCHED = QoSProfile(
 )
 
 
-@pytest.mark.parametrize(
-    ('course', 'law'), [('course1_figure8', 'hrbr_fuzzy'), ('step_3m', 'pure_pursuit')]
-)
+COURSE_OF_LAW = {'hrbr_fuzzy': 'course1_figure8'}
+"""The course each law is checked on (``step_3m`` for the others): one law, one run."""
+
+
+@pytest.mark.parametrize('law', law_names())
 def test_lockstep_across_processes_equals_the_in_process_run(
-    tmp_path: Path, course: str, law: str, lockstep_exact_metrics: tuple[str, ...]
+    tmp_path: Path, law: str, lockstep_exact_metrics: tuple[str, ...]
 ) -> None:
+    # Every registered law (issue 17 §2); test_plugin_law.py does it for an installed one.
+    course = COURSE_OF_LAW.get(law, 'step_3m')
     result = run_closed_loop(
         course=course,
         law=law,

@@ -7,13 +7,14 @@ import pytest
 
 from hrbr_fuzzy_nav.control.base import LawParams
 from hrbr_fuzzy_nav.control.fuzzy import FuzzySystem, load_shipped_controller
-from hrbr_fuzzy_nav.control.registry import law_params
+from hrbr_fuzzy_nav.control.registry import law_names, law_params
 from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.geometry.random_courses import random_course
 from hrbr_fuzzy_nav.runner import run_law
 from hrbr_fuzzy_nav.tuning.batch import run_batch, run_one_by_one
 from hrbr_fuzzy_nav.tuning.batch_plant import BatchKinematic
+from hrbr_fuzzy_nav.tuning.space import law_space
 from hrbr_fuzzy_nav.tuning.vector import FisVector
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
 
@@ -84,6 +85,24 @@ def test_the_one_by_one_backend_gives_the_batched_result() -> None:
         assert single.n_scored.tolist() == batched.n_scored.tolist()
         for i, steps in enumerate(batched.n_scored):  # after its end a run is not scored
             np.testing.assert_allclose(single.x_m[i, :steps], batched.x_m[i, :steps], atol=TOL)
+
+
+@pytest.mark.parametrize('law', law_names())
+def test_every_registered_law_batched_equals_one_by_one(law: str) -> None:
+    # Issue 17 §2: the batched backend equals N one-by-one runs within 1e-9 for every law
+    # (a law without a batched form is run one by one by run_batch itself).
+    course = load_course('line_offset_1m')
+    space = law_space(law_params(law, speed_mps=course.speed_mps))
+    rng = np.random.default_rng(11)
+    candidates = [space.decode(rng.uniform(-0.5, 0.5, space.dimension)) for _ in range(3)]
+    plants = list(PLANTS[:3])
+    batched = run_batch(course, candidates, plants)
+    for i, (params, plant) in enumerate(zip(candidates, plants, strict=True)):
+        one = run_law(course, params, KinematicJackal(params=plant)).score
+        assert batched.rmse_m[i] == pytest.approx(one.rmse_m, abs=TOL)
+        assert batched.max_error_m[i] == pytest.approx(one.max_error_m, abs=TOL)
+        assert batched.cct_s[i] == pytest.approx(one.cct_s, abs=TOL)
+        assert batched.n_scored[i] == one.n_scored
 
 
 def test_a_batch_is_one_law_at_one_speed() -> None:
