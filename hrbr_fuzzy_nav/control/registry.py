@@ -258,7 +258,7 @@ def read_law_params_file(
         raise InputError(msg)
     named = data.pop('law', None)
     if named is not None and (not isinstance(named, str) or (law is not None and named != law)):
-        msg = f'{path}: law: the file is for law {named!r}, not {law!r}'
+        msg = f'{path}: law: the file is for law {named}, not {law}'
         raise InputError(msg)
     chosen = law if law is not None else named
     if chosen is None:

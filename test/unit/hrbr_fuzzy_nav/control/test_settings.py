@@ -12,7 +12,7 @@ from hrbr_fuzzy_nav.control.settings import (
     controller_settings_schema,
 )
 from hrbr_fuzzy_nav.control.supervisor import Status
-from hrbr_fuzzy_nav.errors import CourseError, FisError, ParamError
+from hrbr_fuzzy_nav.errors import CourseError, FisError, InputError, ParamError
 
 
 def test_schema_defaults_equal_the_snapshot_defaults() -> None:
@@ -89,3 +89,31 @@ def test_build_controller_names_the_fis_parameter(tmp_path: Path) -> None:
     bad.write_text('[System]\nName=broken\n', encoding='utf-8')
     with pytest.raises(FisError, match=r'^fis_file: '):
         build_controller(ControllerSettings().with_values({'fis_file': str(bad)}))
+
+
+def test_law_params_file_gives_the_law_its_values_and_node_parameters_win(tmp_path: Path) -> None:
+    from hrbr_fuzzy_nav.resources import config_dir
+
+    shipped = config_dir() / 'pure_pursuit_tuned.yaml'  # written by hrbr-nav tune
+    settings = ControllerSettings(law='pure_pursuit', law_params_file=str(shipped))
+    assert settings.law_params(2.0).number('lookahead_distance') == 0.348273
+    _, supervisor = build_controller(settings)
+    assert supervisor.law.name == 'pure_pursuit'
+    # A parameter set on the node (not at its default) wins over the file.
+    explicit = settings.with_values({'lookahead_distance': 0.7})
+    assert explicit.law_params(2.0).number('lookahead_distance') == 0.7
+    # A file of another law, or with a key the law does not have, is refused by name.
+    with pytest.raises(InputError, match=r'^law_params_file: .*for law pure_pursuit, not'):
+        ControllerSettings(law_params_file=str(shipped)).law_params(2.0)
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('law: pure_pursuit\nlookahead: 1.0\n', encoding='utf-8')
+    with pytest.raises(ParamError, match=r"^law_params_file: .*'lookahead' is not a parameter"):
+        build_controller(ControllerSettings(law='pure_pursuit', law_params_file=str(bad)))
+
+
+def test_every_registered_law_has_its_parameters_declared_on_the_node() -> None:
+    from hrbr_fuzzy_nav.control.registry import get_law, law_names
+
+    names = {spec.name for spec in controller_settings_schema()}
+    for law in law_names():
+        assert {spec.name for spec in get_law(law).full_schema} <= names, law

@@ -102,6 +102,27 @@ def test_the_tune_command_writes_a_fis_that_fis_eval_loads(
     assert np.isfinite(float(capsys.readouterr().out.split()[-1]))
 
 
+@pytest.mark.parametrize('law', ['hrbr_fuzzy', 'pure_pursuit'])
+def test_tune_writes_a_law_parameter_file_that_run_reads(
+    law: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Issue 17 §1: the files tune writes are law-parameter files (--law-params).
+    out = tmp_path / f'{law}.yaml'
+    argv = ['tune', '--courses', 'step_3m', '--law', law, '--budget', '30', '--popsize', '4']
+    assert main([*argv, '--seed', '1', '-o', str(out), '--tune-far-point']) == 0
+    text = out.read_text(encoding='utf-8')
+    assert text.startswith('# hrbr-nav tune: ')
+    assert f'\nlaw: {law}\n' in text
+    if law == 'hrbr_fuzzy':
+        assert '\nfis_file: hrbr_fuzzy.fis\n' in text  # beside the YAML, named relative to it
+        assert len(read_fis(tmp_path / 'hrbr_fuzzy.fis').rules) == 40
+    else:
+        assert '\nlookahead_distance: ' in text
+    capsys.readouterr()
+    assert main(['run', '--course', 'step_3m', '--law-params', str(out), '--json']) == 0
+    assert f'"law": "{law}"' in capsys.readouterr().out
+
+
 @pytest.mark.parametrize(
     ('argv', 'needle'),
     [
