@@ -125,3 +125,28 @@ def test_launch_file_arguments_are_declared_and_parameters_exist() -> None:
         }
         assert names, executable.value
         assert names <= node_schema, (executable.value, names - node_schema)
+
+
+def test_every_data_file_inside_the_packages_is_installed() -> None:
+    # Issue 17 §4: the installed package must not depend on files it does not install (a
+    # page generator read tuning/tuning_reading.md, which package_data did not ship).
+    import ast
+    import fnmatch
+
+    tree = ast.parse((ROOT / 'setup.py').read_text(encoding='utf-8'))
+    patterns: dict[str, list[str]] = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.keyword) and node.arg == 'package_data':
+            assert isinstance(node.value, ast.Dict)
+            for key, value in zip(node.value.keys, node.value.values, strict=True):
+                name = PACKAGE if isinstance(key, ast.Name) else ast.literal_eval(key)
+                patterns[name] = list(ast.literal_eval(value))
+    missing = []
+    for package in (PACKAGE, 'sim_jackal'):
+        for path in sorted((ROOT / package).rglob('*')):
+            if path.is_dir() or path.suffix in {'.py', '.pyc'} or '__pycache__' in path.parts:
+                continue
+            relative = path.relative_to(ROOT / package).as_posix()
+            if not any(fnmatch.fnmatch(relative, p) for p in patterns.get(package, [])):
+                missing.append(f'{package}/{relative}')
+    assert not missing, f'not in setup.py package_data: {missing}'

@@ -5,3 +5,5 @@ Each module defines its law's class (a :class:`~hrbr_fuzzy_nav.control.base.Path
 every default written once, the builder and, for the tuning path, a batched form. Adding a law
 is adding one such module and one entry point (``docs/architecture.md``).
 """
+
+from __future__ import annotations
