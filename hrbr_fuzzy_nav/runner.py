@@ -34,6 +34,7 @@ if TYPE_CHECKING:
 __all__ = [
     'TRACE_COLUMNS',
     'RunResult',
+    'control_steps',
     'default_max_time_s',
     'run_course',
     'run_law',
@@ -103,6 +104,24 @@ def default_max_time_s(course: Course, speed_mps: float) -> float:
     return 3.0 * course.length_m / max(speed_mps, 0.1) + 10.0
 
 
+def control_steps(
+    course: Course, speed_mps: float, control_rate_hz: float, max_time_s: float | None
+) -> tuple[float, int]:
+    """Return the control period [s] and the last step index of a run (every backend's).
+
+    Raises:
+        ParamError: a non-positive control rate or time limit.
+    """
+    if not math.isfinite(control_rate_hz) or control_rate_hz <= 0.0:
+        msg = f'control_rate_hz must be > 0, got {control_rate_hz!r}'
+        raise ParamError(msg)
+    limit_s = default_max_time_s(course, speed_mps) if max_time_s is None else float(max_time_s)
+    if not math.isfinite(limit_s) or limit_s <= 0.0:
+        msg = f'max_time_s must be > 0, got {limit_s!r}'
+        raise ParamError(msg)
+    return 1.0 / control_rate_hz, math.ceil(limit_s * control_rate_hz)
+
+
 def run_course(
     course: Course,
     law: PathTracker,
@@ -136,15 +155,7 @@ def run_course(
     Raises:
         ParamError: a non-positive control rate or time limit.
     """
-    if not math.isfinite(control_rate_hz) or control_rate_hz <= 0.0:
-        msg = f'control_rate_hz must be > 0, got {control_rate_hz!r}'
-        raise ParamError(msg)
-    limit_s = default_max_time_s(course, speed_mps) if max_time_s is None else max_time_s
-    if not math.isfinite(limit_s) or limit_s <= 0.0:
-        msg = f'max_time_s must be > 0, got {limit_s!r}'
-        raise ParamError(msg)
-    period_s = 1.0 / control_rate_hz
-    max_steps = math.ceil(limit_s * control_rate_hz)
+    period_s, max_steps = control_steps(course, speed_mps, control_rate_hz, max_time_s)
     start = course.start if start is None else start
     state = vehicle.reset(x_m=start.x, y_m=start.y, yaw_rad=start.yaw)
     law.reset(course.waypoints)

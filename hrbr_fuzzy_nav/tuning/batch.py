@@ -25,13 +25,15 @@ import numpy as np
 
 from hrbr_fuzzy_nav.control.registry import get_law
 from hrbr_fuzzy_nav.errors import ParamError
-from hrbr_fuzzy_nav.runner import default_max_time_s, run_law
+from hrbr_fuzzy_nav.runner import control_steps, run_law
 from hrbr_fuzzy_nav.tuning.batch_laws import BatchTracker
 from hrbr_fuzzy_nav.tuning.batch_plant import BatchKinematic
 from sim_jackal.kinematic import KinematicJackal
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
+
+    import numpy.typing as npt
 
     from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.geometry.course import Course
@@ -86,7 +88,7 @@ class BatchResult:
         return int(self.rmse_m.size)
 
 
-def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
+def run_batch(
     course: Course,
     candidates: Sequence[LawParams],
     plants: Sequence[KinematicParams],
@@ -116,20 +118,8 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
     Raises:
         ParamError: candidates of several laws or speeds, mismatched sizes or a bad rate.
     """
+    candidates = _checked_candidates(candidates, plants)
     size = len(plants)
-    if len(candidates) == 1 and size > 1:
-        candidates = list(candidates) * size
-    if len(candidates) != size or not size:
-        msg = f'candidates: needs one or {size} law records, got {len(candidates)}'
-        raise ParamError(msg)
-    laws = {c.law for c in candidates}
-    speeds = {c.linear_velocity for c in candidates}
-    if len(laws) != 1 or len(speeds) != 1:
-        msg = f'candidates: a batch is one law at one speed, got {sorted(laws)} at {speeds}'
-        raise ParamError(msg)
-    if not math.isfinite(control_rate_hz) or control_rate_hz <= 0.0:
-        msg = f'control_rate_hz must be > 0, got {control_rate_hz!r}'
-        raise ParamError(msg)
     definition = get_law(candidates[0].law)
     if definition.batch is None:
         return run_one_by_one(
@@ -140,22 +130,15 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
             max_time_s=max_time_s,
             record=record,
         )
-    speed = float(speeds.pop())
-    limit_s = default_max_time_s(course, speed) if max_time_s is None else float(max_time_s)
-    period_s = 1.0 / control_rate_hz
-    max_steps = math.ceil(limit_s * control_rate_hz)
+    speed = candidates[0].linear_velocity
+    period_s, max_steps = control_steps(course, speed, control_rate_hz, max_time_s)
     k = np.array([c.far_point_k for c in candidates], dtype=np.float64)
     plant = BatchKinematic(plants)
     tracker = BatchTracker(course.waypoints, k)
     law = definition.batch(course, candidates)
     start = course.start
     state = plant.reset(x_m=start.x, y_m=start.y, yaw_rad=start.yaw)
-    rows = max_steps + 1
-    errors = np.zeros((rows, size))
-    xs = np.zeros((rows, size))
-    ys = np.zeros((rows, size))
-    yaws = np.zeros((rows, size)) if record else np.zeros((0, size))
-    omegas = np.zeros((rows, size)) if record else np.zeros((0, size))
+    log = _StepLog(max_steps + 1, size, record=record)
     last = np.full(size, -1, dtype=np.int64)  # the last scored sample of finished runs
     previous_omega = np.zeros(size)
     omega_steps = np.zeros(size)  # Σ |ω_k − ω_{k−1}| over each run's window
@@ -173,12 +156,7 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
             linear = np.where(complete, 0.0, speed)
         else:
             linear = moving
-        errors[step] = tracked.dist_err_line
-        xs[step] = x
-        ys[step] = y
-        if record:
-            yaws[step] = yaw
-            omegas[step] = omega
+        log.write(step, x, y, yaw, omega, tracked.dist_err_line)
         steps_taken = step + 1
         active = last < 0
         if step:
@@ -198,13 +176,97 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
             break
         state = plant.step(linear, omega, period_s)
     last = np.where(last < 0, steps_taken - 1, last)
+    return _window_result(
+        log,
+        steps_taken,
+        last,
+        completed=completed,
+        aborted=aborted,
+        omega_steps=omega_steps,
+        period_s=period_s,
+        speed_mps=speed,
+    )
+
+
+def _checked_candidates(
+    candidates: Sequence[LawParams], plants: Sequence[KinematicParams]
+) -> list[LawParams]:
+    """One record per plant, of one law at one speed.
+
+    Raises:
+        ParamError: naming what is wrong.
+    """
+    size = len(plants)
+    if len(candidates) == 1 and size > 1:
+        candidates = list(candidates) * size
+    if len(candidates) != size or not size:
+        msg = f'candidates: needs one or {size} law records, got {len(candidates)}'
+        raise ParamError(msg)
+    laws = {c.law for c in candidates}
+    speeds = {c.linear_velocity for c in candidates}
+    if len(laws) != 1 or len(speeds) != 1:
+        msg = f'candidates: a batch is one law at one speed, got {sorted(laws)} at {speeds}'
+        raise ParamError(msg)
+    return list(candidates)
+
+
+class _StepLog:
+    """The per-step samples of every run: positions and errors always, the rest if recorded."""
+
+    def __init__(self, rows: int, size: int, *, record: bool) -> None:
+        self.record = record
+        self.size = size
+        self.errors = np.zeros((rows, size))
+        self.xs = np.zeros((rows, size))
+        self.ys = np.zeros((rows, size))
+        self.yaws = np.zeros((rows, size)) if record else np.zeros((0, size))
+        self.omegas = np.zeros((rows, size)) if record else np.zeros((0, size))
+
+    def write(  # noqa: PLR0917 - one step's samples
+        self,
+        step: int,
+        x: FloatArray,
+        y: FloatArray,
+        yaw: FloatArray,
+        omega: FloatArray,
+        dist_err_line: FloatArray,
+    ) -> None:
+        """Store the samples of ``step``."""
+        self.errors[step] = dist_err_line
+        self.xs[step] = x
+        self.ys[step] = y
+        if self.record:
+            self.yaws[step] = yaw
+            self.omegas[step] = omega
+
+    def traces(self, steps: int, name: str) -> FloatArray:
+        """Return the first ``steps`` samples of ``name`` per run, shape (N, steps)."""
+        if not self.record:
+            empty: FloatArray = np.zeros((self.size, 0))
+            return empty
+        values: FloatArray = getattr(self, name)[:steps].T.copy()
+        return values
+
+
+def _window_result(
+    log: _StepLog,
+    steps_taken: int,
+    last: npt.NDArray[np.int64],
+    *,
+    completed: npt.NDArray[np.bool_],
+    aborted: npt.NDArray[np.bool_],
+    omega_steps: FloatArray,
+    period_s: float,
+    speed_mps: float,
+) -> BatchResult:
+    """The paper's metrics over each run's scored window, samples 0 … ``last`` (module doc)."""
     index = np.arange(steps_taken)[:, None]
     window = index <= last[None, :]
-    e = errors[:steps_taken]
+    e = log.errors[:steps_taken]
     n_scored = last + 1
     rmse = np.sqrt(np.sum(np.where(window, e * e, 0.0), axis=0) / n_scored)
     max_error = np.max(np.where(window, np.abs(e), 0.0), axis=0)
-    hops = np.hypot(np.diff(xs[:steps_taken], axis=0), np.diff(ys[:steps_taken], axis=0))
+    hops = np.hypot(np.diff(log.xs[:steps_taken], axis=0), np.diff(log.ys[:steps_taken], axis=0))
     path = np.sum(np.where(window[1:], hops, 0.0), axis=0)
     t_s: FloatArray = np.arange(steps_taken, dtype=np.float64) * period_s
     completion = np.where(completed, last * period_s, np.nan)
@@ -213,7 +275,7 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
     return BatchResult(
         rmse_m=rmse,
         max_error_m=max_error,
-        cct_s=path / speed,
+        cct_s=path / speed_mps,
         path_length_m=path,
         completed=completed,
         aborted=aborted,
@@ -221,11 +283,11 @@ def run_batch(  # noqa: PLR0912, PLR0915 - one loop, the runner's steps in order
         n_scored=n_scored,
         mean_abs_angular_accel_radps2=accel,
         t_s=t_s,
-        x_m=xs[:steps_taken].T.copy() if record else np.zeros((size, 0)),
-        y_m=ys[:steps_taken].T.copy() if record else np.zeros((size, 0)),
-        yaw_rad=yaws[:steps_taken].T.copy() if record else np.zeros((size, 0)),
-        angular_vel=omegas[:steps_taken].T.copy() if record else np.zeros((size, 0)),
-        dist_err_line=e.T.copy() if record else np.zeros((size, 0)),
+        x_m=log.traces(steps_taken, 'xs'),
+        y_m=log.traces(steps_taken, 'ys'),
+        yaw_rad=log.traces(steps_taken, 'yaws'),
+        angular_vel=log.traces(steps_taken, 'omegas'),
+        dist_err_line=log.traces(steps_taken, 'errors'),
     )
 
 
