@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from importlib import import_module, metadata
 from pathlib import Path
+import threading
 from typing import TYPE_CHECKING
 import warnings
 
@@ -70,6 +71,7 @@ _REGISTRY: dict[str, LawDefinition] = {}
 _SOURCES: dict[str, str] = {}
 _FAILED: dict[str, str] = {}
 _LOADED = False
+_LOCK = threading.RLock()  # threads of one process (a Dask worker) load the registry once
 
 
 def register(definition: LawDefinition, *, source: str = '<register()>') -> None:
@@ -122,7 +124,13 @@ def _load() -> None:
     global _LOADED  # noqa: PLW0603 - the registry is loaded once per process
     if _LOADED:
         return
-    _LOADED = True
+    with _LOCK:
+        if not _LOADED:
+            _load_entry_points()
+            _LOADED = True
+
+
+def _load_entry_points() -> None:
     for entry in sorted(metadata.entry_points(group=ENTRY_POINT_GROUP), key=lambda e: e.name):
         source = entry.value
         try:
