@@ -11,8 +11,8 @@ import json
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from sim_jackal.calibration.fit import ClosedLoopFit
-    from sim_jackal.calibration.validate import Comparison
+    from hrbr_fuzzy_nav.calibration.fit import ClosedLoopFit
+    from hrbr_fuzzy_nav.calibration.validate import Comparison
 
 
 def print_leave_one_out(result: ClosedLoopFit, prediction: Comparison) -> None:

@@ -1,7 +1,7 @@
 """A fourth free parameter for the dynamic fit (the investigation in docs/sim_to_real.md).
 
 Not part of the package: it appends one physical parameter of the dynamic model to
-:data:`sim_jackal.calibration.fit.DYNAMIC_PARAMETERS` and repeats, with the shipped objective,
+:data:`hrbr_fuzzy_nav.calibration.fit.DYNAMIC_PARAMETERS` and repeats, with the shipped objective,
 
 1. the preset's fit (``hrbr-nav sim calibrate --from-runs config/real_runs_course_c.yaml
    --model dynamic --max-evaluations 10 --initial config/kinematic_real.yaml``), printing
@@ -32,9 +32,9 @@ from typing import TYPE_CHECKING
 from loo_lines import print_leave_one_out
 
 from hrbr_fuzzy_nav import runner as runner_module
-from sim_jackal.calibration import fit
-from sim_jackal.calibration.runs import load_runs
-from sim_jackal.calibration.validate import compare_run
+from hrbr_fuzzy_nav.calibration import fit
+from hrbr_fuzzy_nav.calibration.runs import load_runs
+from hrbr_fuzzy_nav.calibration.validate import compare_run
 from sim_jackal.dynamic.params import load_jackal_params
 from sim_jackal.kinematic import KinematicJackal
 from sim_jackal.vehicles import make_vehicle
@@ -42,7 +42,7 @@ from sim_jackal.vehicles import make_vehicle
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-    from sim_jackal.calibration.validate import Comparison
+    from hrbr_fuzzy_nav.calibration.validate import Comparison
 
 CANDIDATES = {
     p.name: p

@@ -28,12 +28,12 @@ import math
 
 import numpy as np
 
+from hrbr_fuzzy_nav.calibration.runs import RealRun, load_runs
 from hrbr_fuzzy_nav.control.laws import make_law
 from hrbr_fuzzy_nav.evaluation.replay import read_bag
 from hrbr_fuzzy_nav.params import LawParams
 from hrbr_fuzzy_nav.runner import run_course
 from hrbr_fuzzy_nav.types import FloatArray, Pose2D
-from sim_jackal.calibration.runs import RealRun, load_runs
 from sim_jackal.dynamic.jackal import DynamicJackal
 from sim_jackal.dynamic.params import load_jackal_params
 

@@ -1,6 +1,6 @@
 """Leave-one-run-out with other fit objectives (the investigation in docs/sim_to_real.md).
 
-Not part of the package: it swaps :func:`sim_jackal.calibration.fit.residual_vector` for a
+Not part of the package: it swaps :func:`hrbr_fuzzy_nav.calibration.fit.residual_vector` for a
 variant and repeats ``hrbr-nav sim report``'s leave-one-run-out protocol (from the preset, no
 global stage, 20 evaluations kinematic / 4 dynamic). Variants, added to the shipped residuals
 unless ``--envelope-only``:
@@ -26,9 +26,9 @@ from typing import TYPE_CHECKING, Literal
 from loo_lines import print_leave_one_out
 import numpy as np
 
+from hrbr_fuzzy_nav.calibration import fit
+from hrbr_fuzzy_nav.calibration.runs import load_runs
 import hrbr_fuzzy_nav.runner as runner_module
-from sim_jackal.calibration import fit
-from sim_jackal.calibration.runs import load_runs
 from sim_jackal.dynamic.params import load_jackal_params
 from sim_jackal.kinematic import KinematicJackal
 from sim_jackal.vehicles import make_vehicle
@@ -36,8 +36,8 @@ from sim_jackal.vehicles import make_vehicle
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
+    from hrbr_fuzzy_nav.calibration.validate import Comparison, VehicleParams
     from hrbr_fuzzy_nav.types import FloatArray
-    from sim_jackal.calibration.validate import Comparison, VehicleParams
 
 SHIPPED = fit.residual_vector
 

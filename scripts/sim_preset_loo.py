@@ -32,9 +32,9 @@ from pathlib import Path
 
 from loo_lines import print_leave_one_out
 
-from sim_jackal.calibration import fit
-from sim_jackal.calibration.runs import load_runs
-from sim_jackal.calibration.validate import VehicleParams, compare_run
+from hrbr_fuzzy_nav.calibration import fit
+from hrbr_fuzzy_nav.calibration.runs import load_runs
+from hrbr_fuzzy_nav.calibration.validate import VehicleParams, compare_run
 from sim_jackal.dynamic.params import load_jackal_params
 from sim_jackal.kinematic import KinematicJackal
 from sim_jackal.vehicles import make_vehicle

@@ -2,7 +2,7 @@
 
 ``sim calibrate`` without ``--from-runs`` fits the kinematic model to the dynamic one or to a
 bag (step commands). ``sim calibrate --from-runs RUNS.yaml --model M`` fits model M closed loop to
-real runs (:mod:`sim_jackal.calibration.fit`) and writes a preset; ``sim validate`` predicts
+real runs (:mod:`hrbr_fuzzy_nav.calibration.fit`) and writes a preset; ``sim validate`` predicts
 real runs with a vehicle config and prints predicted vs real; ``sim report`` writes
 ``docs/sim_to_real.md`` (:mod:`hrbr_fuzzy_nav.commands.sim_report`).
 
@@ -24,9 +24,9 @@ from typing import TYPE_CHECKING, Literal
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
-    from sim_jackal.calibration.fit import ClosedLoopFit
-    from sim_jackal.calibration.protocol import CalibrationResult
-    from sim_jackal.calibration.validate import VehicleParams
+    from hrbr_fuzzy_nav.calibration.fit import ClosedLoopFit
+    from hrbr_fuzzy_nav.calibration.protocol import CalibrationResult
+    from hrbr_fuzzy_nav.calibration.validate import VehicleParams
 
 __all__ = [
     'calibrate_command',
@@ -151,7 +151,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 def format_calibration(result: CalibrationResult) -> str:
     """Format the fitted parameters and the residuals before/after as aligned text lines."""
-    from sim_jackal.calibration.protocol import FIT_FIELDS  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.calibration.protocol import FIT_FIELDS  # noqa: PLC0415 - lazy import
 
     lines = [f'calibrated against the {result.source}, {result.n_samples} samples']
     lines.append(f'  {"parameter":24s} {"initial":>10s} {"fitted":>10s}')
@@ -171,7 +171,7 @@ def format_calibration(result: CalibrationResult) -> str:
 
 def calibrate_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim calibrate``."""
-    from sim_jackal.calibration import protocol as calibrate  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.calibration import protocol as calibrate  # noqa: PLC0415 - lazy import
     from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415
 
     if args.from_runs is not None:
@@ -272,9 +272,9 @@ def calibrate_runs_command(args: argparse.Namespace) -> int:
     import shlex  # noqa: PLC0415
     import sys  # noqa: PLC0415
 
-    from sim_jackal.calibration.fit import fit_runs  # noqa: PLC0415 - lazy import
-    from sim_jackal.calibration.presets import preset_text  # noqa: PLC0415
-    from sim_jackal.calibration.runs import load_runs  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.fit import fit_runs  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.calibration.presets import preset_text  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415
 
     if args.quick or args.from_bag is not None:
         msg = '--from-runs: --quick and --from-bag apply to the step fit, not to --from-runs'
@@ -358,9 +358,9 @@ def _load_params(model: str, path: Path) -> VehicleParams:
 
 def validate_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim validate``."""
+    from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
     from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
-    from sim_jackal.calibration.runs import load_runs  # noqa: PLC0415 - lazy import
-    from sim_jackal.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
     from sim_jackal.vehicles import default_config_path  # noqa: PLC0415
 
     if args.plot is not None:
@@ -379,7 +379,7 @@ def validate_command(args: argparse.Namespace) -> int:
             print(run.describe())
         print(comparison_table(rows, markdown=False))
     if args.plot is not None:
-        from sim_jackal.calibration.figures import plot_comparisons  # noqa: PLC0415
+        from hrbr_fuzzy_nav.calibration.figures import plot_comparisons  # noqa: PLC0415
 
         plot_comparisons(comparisons, args.plot, title=f'{label} vs the real runs')
         if not args.json:

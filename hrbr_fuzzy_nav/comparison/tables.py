@@ -6,7 +6,7 @@ Table 11 definition, 100 · (fuzzy − pure pursuit) / pure pursuit, applied to 
 and CCT (PAPER.md §7); the paper's own numbers come from :mod:`hrbr_fuzzy_nav.paper`. The
 ``robot`` rows put the paper's simulation, the default model and the calibrated kinematic preset
 (variant :data:`ROBOT_PRESET_VARIANT`) beside the real Jackal's Table 10 numbers, in the table of
-``hrbr-nav sim validate`` (:mod:`sim_jackal.calibration.validate`).
+``hrbr-nav sim validate`` (:mod:`hrbr_fuzzy_nav.calibration.validate`).
 """
 
 from __future__ import annotations
@@ -197,11 +197,11 @@ def _robot_rows(
 
     One row per prediction of a paper course × law that the robot drove (Table 10's
     experimental rows, PAPER.md §7), in the form of ``hrbr-nav sim validate``'s table
-    (:func:`sim_jackal.calibration.validate.prediction_row`): the paper's simulation, the
+    (:func:`hrbr_fuzzy_nav.calibration.validate.prediction_row`): the paper's simulation, the
     default model, and the :data:`ROBOT_PRESET_VARIANT` runs when the variants were run;
     ``source`` says which (``paper``, ``default``, ``preset``) and ``run`` is the course.
     """
-    from sim_jackal.calibration.validate import prediction_row  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.validate import prediction_row  # noqa: PLC0415
 
     preset = next(v for v in VARIANTS if v.name == ROBOT_PRESET_VARIANT)
     sources = (
@@ -491,7 +491,7 @@ def format_table_md(table: Mapping[str, object]) -> str:
 
 def _robot_section(table: Mapping[str, object]) -> list[str]:
     """The ``robot`` rows as ``hrbr-nav sim validate``'s table (empty if there are none)."""
-    from sim_jackal.calibration.validate import comparison_table  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.validate import comparison_table  # noqa: PLC0415
 
     robot = table.get('robot', [])
     assert isinstance(robot, list)  # noqa: S101

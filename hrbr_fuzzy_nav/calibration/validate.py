@@ -1,6 +1,6 @@
 """Predict real runs with a vehicle model, closed loop, and compare in space (issue 10 §2).
 
-For each real run (:class:`~sim_jackal.calibration.runs.RealRun`) the same law drives the same
+For each real run (:class:`~hrbr_fuzzy_nav.calibration.runs.RealRun`) the same law drives the same
 course on the model (:func:`hrbr_fuzzy_nav.runner.run_course`, 50 Hz control as everywhere in
 this project) and the two runs are compared where users compare them:
 
@@ -21,18 +21,18 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.calibration.runs import course_stations, distinct_poses
 from hrbr_fuzzy_nav.metrics import distance_to_polyline
-from sim_jackal.calibration.runs import course_stations, distinct_poses
 from sim_jackal.dynamic.params import JackalParams
 from sim_jackal.kinematic import KinematicParams
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
+    from hrbr_fuzzy_nav.calibration.runs import RealRun
     from hrbr_fuzzy_nav.metrics import Score
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.base import VehicleModel
-    from sim_jackal.calibration.runs import RealRun
 
 __all__ = [
     'GRID_STEP_M',

@@ -29,7 +29,7 @@ length (CCT = length / commanded speed, PAPER.md §7). The real metrics are thos
 A fixed-rate publisher leaves a trace in a pose-only log: at constant speed the distance between
 new poses is constant and gaps are whole multiples of it (poses that were not logged).
 :attr:`RealRun.pose_step_m` is that distance and :attr:`RealRun.pose_step_spread` its relative
-spread; the rate itself cannot be read from positions (see :mod:`sim_jackal.calibration.fit`).
+spread; the rate itself cannot be read from positions (see :mod:`hrbr_fuzzy_nav.calibration.fit`).
 """
 
 from __future__ import annotations

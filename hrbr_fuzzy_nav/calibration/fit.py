@@ -1,14 +1,14 @@
 """Closed-loop calibration of a vehicle model to real runs with scipy.optimize (issue 10 §1).
 
 Objective. For a candidate parameter vector θ every real run is driven again on the model
-(:func:`sim_jackal.calibration.validate.simulate_run`: same law, same course, 50 Hz) and
+(:func:`hrbr_fuzzy_nav.calibration.validate.simulate_run`: same law, same course, 50 Hz) and
 compared in space. The residual vector is, run by run,
 
     r = [ (e_sim(s_i) − e_real(s_i)) / RMSE_real        for the grid stations s_i ;
           √N · (L_sim / L_real − 1) / 0.01  ]
 
 with e(s) the cross-track error against the distance along the course on a 0.1 m grid
-(:func:`~sim_jackal.calibration.validate.error_profile`), N the grid size and L the driven
+(:func:`~hrbr_fuzzy_nav.calibration.validate.error_profile`), N the grid size and L the driven
 path length (the paper's CCT = L / speed). Each run counts by its length, relative to its own
 error level; a 1 % error in path length weighs as much as the whole cross-track term being off
 by its own RMSE. Timed runs add √N · (v̄_sim / v̄_real − 1) / 0.01, v̄ the mean speed along the
@@ -52,7 +52,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 from scipy.optimize import differential_evolution, least_squares
 
-from sim_jackal.calibration.validate import (
+from hrbr_fuzzy_nav.calibration.validate import (
     VehicleParams,
     compare_run,
     with_fast_step,
@@ -64,9 +64,9 @@ from sim_jackal.kinematic import KinematicParams
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
+    from hrbr_fuzzy_nav.calibration.runs import RealRun
+    from hrbr_fuzzy_nav.calibration.validate import Comparison
     from hrbr_fuzzy_nav.types import FloatArray
-    from sim_jackal.calibration.runs import RealRun
-    from sim_jackal.calibration.validate import Comparison
 
 __all__ = [
     'DYNAMIC_PARAMETERS',
@@ -449,7 +449,7 @@ def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
     """Fit ``model`` to the real runs, closed loop (module docstring).
 
     Args:
-        runs: the real runs (:func:`sim_jackal.calibration.runs.load_runs`).
+        runs: the real runs (:func:`hrbr_fuzzy_nav.calibration.runs.load_runs`).
         model: ``kinematic`` or ``dynamic``.
         start: parameters to start the local stage from (their fitted fields are used); the
             base of :func:`fit_space` if None. For the dynamic model a kinematic fit may be

@@ -1,4 +1,4 @@
-"""Closed-loop calibration to runs (sim_jackal/calibration/runs.py, fit.py, validate.py).
+"""Closed-loop calibration to runs (hrbr_fuzzy_nav/calibration/runs.py, fit.py, validate.py).
 
 A kinematic plant with known parameters drives course C with pure pursuit; its run is recorded
 as a bag, either timed (one sample per pose, monotonic stamps, twist) or pose-only (each pose
@@ -17,14 +17,14 @@ import numpy as np
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
+from hrbr_fuzzy_nav.calibration.fit import fit_runs
+from hrbr_fuzzy_nav.calibration.runs import load_manifest, load_runs
 from hrbr_fuzzy_nav.cli import main
 from hrbr_fuzzy_nav.control.laws import make_law
 from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.params import LawParams
 from hrbr_fuzzy_nav.runner import run_course
-from sim_jackal.calibration.fit import fit_runs
-from sim_jackal.calibration.runs import load_manifest, load_runs
 from sim_jackal.errors import SimConfigError
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
 

@@ -1,4 +1,4 @@
-"""Tests of the step fit of the kinematic model (sim_jackal/calibration/protocol.py), ``sim``."""
+"""Tests of the kinematic model's step fit (hrbr_fuzzy_nav/calibration/protocol.py), ``sim``."""
 
 from __future__ import annotations
 
@@ -9,9 +9,7 @@ import numpy as np
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
-from hrbr_fuzzy_nav.cli import main
-from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
-from sim_jackal.calibration.protocol import (
+from hrbr_fuzzy_nav.calibration.protocol import (
     FIT_FIELDS,
     QUICK_PROTOCOL,
     CommandSchedule,
@@ -25,6 +23,8 @@ from sim_jackal.calibration.protocol import (
     protocol_schedule,
     record_protocol,
 )
+from hrbr_fuzzy_nav.cli import main
+from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
 from sim_jackal.dynamic.jackal import DynamicJackal
 from sim_jackal.errors import SimConfigError
 from sim_jackal.kinematic import KinematicJackal, KinematicParams
@@ -33,7 +33,7 @@ from sim_jackal.vehicles import make_vehicle
 if TYPE_CHECKING:
     from pathlib import Path
 
-    from sim_jackal.calibration.protocol import CalibrationResult, Recording
+    from hrbr_fuzzy_nav.calibration.protocol import CalibrationResult, Recording
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 ODOMETRY = 'nav_msgs/msg/Odometry'

@@ -14,13 +14,13 @@ from typing import TYPE_CHECKING
 
 import yaml
 
-from sim_jackal.calibration.fit import fixed_values
+from hrbr_fuzzy_nav.calibration.fit import fixed_values
 from sim_jackal.kinematic import KinematicParams
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-    from sim_jackal.calibration.fit import ClosedLoopFit
+    from hrbr_fuzzy_nav.calibration.fit import ClosedLoopFit
 
 __all__ = ['CALIBRATION_KEY', 'preset_text']
 

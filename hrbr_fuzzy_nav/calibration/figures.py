@@ -8,7 +8,7 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
     from pathlib import Path
 
-    from sim_jackal.calibration.validate import Comparison
+    from hrbr_fuzzy_nav.calibration.validate import Comparison
 
 __all__ = ['plot_comparisons']
 

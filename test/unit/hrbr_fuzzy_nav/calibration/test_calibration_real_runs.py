@@ -15,23 +15,23 @@ from typing import TYPE_CHECKING
 import pytest
 import yaml
 
-from hrbr_fuzzy_nav.cli import main
-from sim_jackal.calibration.fit import (
+from hrbr_fuzzy_nav.calibration.fit import (
     REAL_ODOMETRY,
     dynamic_start,
     fit_runs,
     fit_space,
     start_of_fit,
 )
-from sim_jackal.calibration.presets import preset_text
-from sim_jackal.calibration.runs import load_runs
-from sim_jackal.calibration.validate import compare_run
+from hrbr_fuzzy_nav.calibration.presets import preset_text
+from hrbr_fuzzy_nav.calibration.runs import load_runs
+from hrbr_fuzzy_nav.calibration.validate import compare_run
+from hrbr_fuzzy_nav.cli import main
 from sim_jackal.dynamic.params import JackalParams, load_jackal_params
 from sim_jackal.kinematic import KinematicJackal
 from sim_jackal.vehicles import make_vehicle
 
 if TYPE_CHECKING:
-    from sim_jackal.calibration.runs import RealRun
+    from hrbr_fuzzy_nav.calibration.runs import RealRun
 
 CONFIG = Path(__file__).resolve().parents[4] / 'config'
 MANIFEST = CONFIG / 'real_runs_course_c.yaml'
