@@ -9,7 +9,7 @@ core and ``builtin_interfaces/Time`` on the wire.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
@@ -23,9 +23,9 @@ if TYPE_CHECKING:
     from collections.abc import Iterable
 
     from hrbr_fuzzy_nav.types import FloatArray
-    from sim_jackal.base import VehicleState
 
 __all__ = [
+    'OdometryState',
     'command_to_twist',
     'command_to_twist_stamped',
     'ns_to_stamp',
@@ -39,6 +39,50 @@ __all__ = [
 _NS_PER_S = 1_000_000_000
 _MIN_QUATERNION_NORM = 1e-9
 _COVARIANCE_SIZE = 36
+
+
+class OdometryState(Protocol):
+    """What :func:`vehicle_state_to_odometry` reads from a state (``sim_jackal.VehicleState``).
+
+    A structural type, so that this foundation module imports nothing from the simulator that
+    uses it (``test/unit/test_layers.py``).
+    """
+
+    @property
+    def x_m(self) -> float:
+        """Position x in ``odom`` [m]."""
+
+    @property
+    def y_m(self) -> float:
+        """Position y in ``odom`` [m]."""
+
+    @property
+    def z_m(self) -> float:
+        """Height of the body frame [m]."""
+
+    @property
+    def roll_rad(self) -> float:
+        """Roll [rad]."""
+
+    @property
+    def pitch_rad(self) -> float:
+        """Pitch [rad]."""
+
+    @property
+    def yaw_rad(self) -> float:
+        """Heading [rad]."""
+
+    @property
+    def v_mps(self) -> float:
+        """Forward speed in the body frame [m/s]."""
+
+    @property
+    def v_lateral_mps(self) -> float:
+        """Leftward speed in the body frame [m/s]."""
+
+    @property
+    def omega_radps(self) -> float:
+        """Yaw rate [rad/s]."""
 
 
 def ns_to_stamp(stamp_ns: int) -> Time:
@@ -172,7 +216,7 @@ def _covariance(values: Iterable[float] | None, name: str) -> list[float]:
 
 
 def vehicle_state_to_odometry(
-    state: VehicleState,
+    state: OdometryState,
     *,
     stamp_ns: int,
     frame_id: str = 'odom',
@@ -188,7 +232,7 @@ def vehicle_state_to_odometry(
     the state and are left zero).
 
     Args:
-        state: the vehicle state.
+        state: the vehicle state (a ``sim_jackal.VehicleState``, or anything with its fields).
         stamp_ns: the header stamp [ns] (the simulated time when the node owns the clock).
         frame_id: the odometry frame.
         child_frame_id: the body frame.
