@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 import yaml
 
+from hrbr_fuzzy_nav.resources import config_dir
 from sim_jackal.errors import SimConfigError
 
 if TYPE_CHECKING:
@@ -21,8 +22,6 @@ _CONFIG_FILES = {'dynamic': 'jackal.yaml', 'kinematic': 'kinematic.yaml'}
 
 def default_config_path(model: str) -> Path:
     """Return the shipped config file of ``model`` (``config/jackal.yaml``/``kinematic.yaml``)."""
-    from hrbr_fuzzy_nav.resources import config_dir  # noqa: PLC0415 - shared data lookup
-
     return config_dir() / _CONFIG_FILES[model]
 
 
@@ -67,7 +66,8 @@ def make_vehicle(
         raise SimConfigError(msg)
     path = Path(config_path) if config_path is not None else default_config_path(name)
     if name == 'kinematic':
-        from sim_jackal.kinematic import KinematicJackal, KinematicParams  # noqa: PLC0415
+        # The CLI's parsers import this module for MODEL_NAMES: --help loads no model.
+        from sim_jackal.kinematic import KinematicJackal, KinematicParams  # noqa: PLC0415 - --help
 
         data = _load_kinematic(path)
         if not isinstance(data, dict):
@@ -79,7 +79,7 @@ def make_vehicle(
         if dt_s is not None:
             params = replace(params, dt_s=dt_s)
         return KinematicJackal(params=params)
-    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415
-    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415
+    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio: heavy
+    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415 - --help path
 
     return DynamicJackal(load_jackal_params(path), delay_s=delay_s, dt_s=dt_s)

@@ -27,10 +27,10 @@ def plot_comparisons(
         title: the figure title.
         max_models: at most this many models per run are drawn.
     """
-    import matplotlib as mpl  # noqa: PLC0415 - heavy, only when plotting
+    import matplotlib as mpl  # noqa: PLC0415 - matplotlib: heavy, only when plotting
 
     mpl.use('Agg')
-    import matplotlib.pyplot as plt  # noqa: PLC0415
+    import matplotlib.pyplot as plt  # noqa: PLC0415 - after mpl.use('Agg'), and heavy
 
     runs: dict[str, list[Comparison]] = {}
     for c in comparisons:

@@ -43,6 +43,7 @@ import numpy as np
 import yaml
 
 from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker
 from hrbr_fuzzy_nav.params import LAW_NAMES
 from hrbr_fuzzy_nav.types import Pose2D
@@ -360,8 +361,7 @@ def load_run(entry: RunEntry) -> RealRun:
         SimConfigError: the course or the bag cannot be used, or the run cannot be fitted (too
             short, no motion, a single pose); the message names the manifest entry and the field.
     """
-    from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415 - the bag layer
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.evaluation.replay import score_bag  # noqa: PLC0415 - rosbags/mcap: heavy
 
     where = str(entry.manifest)
     prefix = f'runs[{entry.index}].'
