@@ -1,7 +1,8 @@
 """A fourth free parameter for the dynamic fit (the investigation in docs/sim_to_real.md).
 
-Not part of the package: it appends one physical parameter of the dynamic model to
-:data:`hrbr_fuzzy_nav.calibration.fit.DYNAMIC_PARAMETERS` and repeats, with the shipped objective,
+Not part of the package: it fits one physical parameter of the dynamic model besides
+:data:`hrbr_fuzzy_nav.calibration.fit.DYNAMIC_PARAMETERS` (the fit's ``free``) and repeats, with
+the shipped objective,
 
 1. the preset's fit (``hrbr-nav sim calibrate --from-runs config/real_runs_course_c.yaml
    --model dynamic --max-evaluations 10 --initial config/kinematic_real.yaml``), printing
@@ -25,13 +26,11 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
-import functools
 import json
 from typing import TYPE_CHECKING
 
 from loo_lines import print_leave_one_out
 
-from hrbr_fuzzy_nav import runner as runner_module
 from hrbr_fuzzy_nav.calibration import fit
 from hrbr_fuzzy_nav.calibration.runs import load_runs
 from hrbr_fuzzy_nav.calibration.validate import compare_run
@@ -99,16 +98,18 @@ def main() -> None:
     parser.add_argument('--alone', action='store_true')
     parser.add_argument('--control-rate', type=float, default=50.0, metavar='HZ')
     args = parser.parse_args()
-    if args.control_rate != 50.0:
-        runner_module.run_course = functools.partial(
-            runner_module.run_course, control_rate_hz=args.control_rate
-        )
+    rate = args.control_rate
     runs = load_runs(RUNS)
     preset = load_jackal_params('config/jackal_real.yaml')
     if args.alone:
         for run in runs:
             alone = fit.fit_runs(
-                [run], model='dynamic', start=preset, global_stage=False, max_evaluations=12
+                [run],
+                model='dynamic',
+                start=preset,
+                global_stage=False,
+                max_evaluations=12,
+                control_rate_hz=rate,
             )
             fitted = {v.parameter.name: round(v.value, 5) for v in alone.values}
             row = {'fitted_on': run.name, 'cost': round(alone.cost, 1), 'fitted': fitted}
@@ -119,18 +120,26 @@ def main() -> None:
             changes = dict(pair.split('=') for pair in item.split(',') if pair)
             fixed = {name: float(value) for name, value in changes.items()}
             params = replace(preset, **fixed)  # type: ignore[arg-type]
-            comparisons = [compare_run(run, params, label='screen') for run in runs]
+            comparisons = [
+                compare_run(run, params, label='screen', control_rate_hz=rate) for run in runs
+            ]
             r = fit.residual_vector(comparisons)
             row = {'set': item, 'cost': round(0.5 * float(r @ r), 1)}
             print(json.dumps({**row, 'rmse_ratio': _ratios(comparisons)}), flush=True)
         return
     if args.free is None:
         parser.error('give --free NAME or --screen NAME=VALUE ...')
-    if args.free != 'none':
-        fit.DYNAMIC_PARAMETERS = (*fit.DYNAMIC_PARAMETERS, CANDIDATES[args.free])
+    free = None if args.free == 'none' else (*fit.DYNAMIC_PARAMETERS, CANDIDATES[args.free])
     kinematic = make_vehicle('kinematic', config_path='config/kinematic_real.yaml')
     assert isinstance(kinematic, KinematicJackal)  # noqa: S101
-    joint = fit.fit_runs(runs, model='dynamic', start=kinematic.params, max_evaluations=10)
+    joint = fit.fit_runs(
+        runs,
+        model='dynamic',
+        start=kinematic.params,
+        max_evaluations=10,
+        free=free,
+        control_rate_hz=rate,
+    )
     values = {v.parameter.name: [round(v.value, 5), round(v.sigma, 5)] for v in joint.values}
     print(
         json.dumps(
@@ -144,7 +153,13 @@ def main() -> None:
         flush=True,
     )
     for result, prediction in fit.leave_one_out(
-        runs, model='dynamic', start=joint.params, global_stage=False, max_evaluations=4
+        runs,
+        model='dynamic',
+        start=joint.params,
+        global_stage=False,
+        max_evaluations=4,
+        free=free,
+        control_rate_hz=rate,
     ):
         print_leave_one_out(result, prediction)
 

@@ -1,8 +1,9 @@
 """Leave-one-run-out with other fit objectives (the investigation in docs/sim_to_real.md).
 
-Not part of the package: it swaps :func:`hrbr_fuzzy_nav.calibration.fit.residual_vector` for a
-variant and repeats ``hrbr-nav sim report``'s leave-one-run-out protocol (from the preset, no
-global stage, 20 evaluations kinematic / 4 dynamic). Variants, added to the shipped residuals
+Not part of the package: it passes a variant of
+:func:`hrbr_fuzzy_nav.calibration.fit.residual_vector` as the fit's ``residuals`` and repeats
+``hrbr-nav sim report``'s leave-one-run-out protocol (from the preset, no global stage, 20
+evaluations kinematic / 4 dynamic). Variants, added to the shipped residuals
 unless ``--envelope-only``:
 
 - ``--rmse-tol T``: √N · (RMSE_sim / RMSE_real − 1) / T per run (what users compare);
@@ -19,7 +20,6 @@ Prints one JSON line per run left out.
 from __future__ import annotations
 
 import argparse
-import functools
 import math
 from typing import TYPE_CHECKING, Literal
 
@@ -28,7 +28,6 @@ import numpy as np
 
 from hrbr_fuzzy_nav.calibration import fit
 from hrbr_fuzzy_nav.calibration.runs import load_runs
-import hrbr_fuzzy_nav.runner as runner_module
 from sim_jackal.dynamic.params import load_jackal_params
 from sim_jackal.kinematic import KinematicJackal
 from sim_jackal.vehicles import make_vehicle
@@ -86,11 +85,6 @@ def main() -> None:
     parser.add_argument('--control-rate', type=float, default=50.0)
     args = parser.parse_args()
     model: Literal['kinematic', 'dynamic'] = args.model
-    fit.residual_vector = make_residual(args)  # type: ignore[assignment]
-    if args.control_rate != 50.0:
-        runner_module.run_course = functools.partial(
-            runner_module.run_course, control_rate_hz=args.control_rate
-        )
     runs = load_runs(args.runs)
     start: VehicleParams
     if model == 'kinematic':
@@ -100,7 +94,13 @@ def main() -> None:
     else:
         start, budget = load_jackal_params('config/jackal_real.yaml'), 4
     for result, prediction in fit.leave_one_out(
-        runs, model=model, start=start, global_stage=False, max_evaluations=budget
+        runs,
+        model=model,
+        start=start,
+        global_stage=False,
+        max_evaluations=budget,
+        residuals=make_residual(args),
+        control_rate_hz=args.control_rate,
     ):
         print_leave_one_out(result, prediction)
 

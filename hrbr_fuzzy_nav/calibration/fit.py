@@ -24,9 +24,12 @@ stamps) carries its own time base, and the turn gain is fitted too.
 
 Optimiser. An optional global stage (:func:`scipy.optimize.differential_evolution` on ½‖r‖²,
 Sobol initialisation, fixed seed, small population), then
-:func:`scipy.optimize.least_squares` (trust-region reflective, within the bounds, forward
-differences with an absolute step per parameter, :attr:`FitParameter.step`: the closed loop is
-smooth at that scale, not below it).
+:func:`~hrbr_fuzzy_nav.calibration.optimise.bounded_least_squares` (scipy's least_squares:
+trust-region reflective, within the bounds, forward differences with an absolute step per
+parameter, :attr:`FitParameter.step`: the closed loop is smooth at that scale, not below it).
+An investigation changes the free parameters, the residual vector or the control rate through
+:func:`fit_runs`' arguments (``free``, ``residuals``, ``control_rate_hz``), not by patching
+this module.
 
 Uncertainty. σ_θ = √diag(s² (JᵀJ)⁻¹ · τ_int), J the Jacobian at the optimum, s² = ‖r‖²/(n − p),
 and τ_int ≥ 1 the integrated autocorrelation length of the cross-track residuals in grid
@@ -50,9 +53,11 @@ import time
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from scipy.optimize import differential_evolution, least_squares
+from scipy.optimize import differential_evolution
 
+from hrbr_fuzzy_nav.calibration.optimise import bounded_least_squares
 from hrbr_fuzzy_nav.calibration.validate import (
+    CONTROL_RATE_HZ,
     VehicleParams,
     compare_run,
     with_fast_step,
@@ -437,7 +442,124 @@ def _autocorrelation_length(comparisons: Sequence[Comparison]) -> float:
     return max(1.0, float(np.mean(lengths))) if lengths else 1.0
 
 
-def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
+class _ClosedLoopObjective:
+    """The residual vector of a parameter vector, and its Jacobian, counting evaluations.
+
+    Each evaluation drives every run once on the model of ``base`` with the free parameters
+    set. The last residual vector is kept (the Jacobian's base point is the last point tried).
+    """
+
+    def __init__(
+        self,
+        runs: Sequence[RealRun],
+        *,
+        model: str,
+        base: VehicleParams,
+        free: Sequence[FitParameter],
+        residuals: Callable[[Sequence[Comparison]], FloatArray],
+        control_rate_hz: float,
+        on_evaluation: Callable[[int, float], None] | None,
+    ) -> None:
+        self.runs = runs
+        self.model = model
+        self.base = base
+        self.names = [p.name for p in free]
+        self.lower = np.array([p.lower for p in free])
+        self.upper = np.array([p.upper for p in free])
+        self.steps = np.array([p.step for p in free])
+        self.residuals = residuals
+        self.control_rate_hz = control_rate_hz
+        self.on_evaluation = on_evaluation
+        self.evaluations = 0
+        self._cache: dict[tuple[float, ...], FloatArray] = {}
+
+    def params_at(self, vector: FloatArray) -> VehicleParams:
+        """The model parameters with the free ones at ``vector``."""
+        return _with_values(self.base, self.names, vector)
+
+    def comparisons_at(self, vector: FloatArray) -> list[Comparison]:
+        """Every run predicted with the free parameters at ``vector``."""
+        params = with_fast_step(self.params_at(vector))
+        return [
+            compare_run(run, params, label=self.model, control_rate_hz=self.control_rate_hz)
+            for run in self.runs
+        ]
+
+    def residual(self, vector: FloatArray) -> FloatArray:
+        """The residual vector at ``vector`` (clipped to the bounds), one evaluation."""
+        key = tuple(float(x) for x in np.clip(vector, self.lower, self.upper))
+        if key in self._cache:
+            return self._cache[key]
+        r = self.residuals(self.comparisons_at(np.array(key)))
+        self.evaluations += 1
+        if self.on_evaluation is not None:
+            self.on_evaluation(self.evaluations, 0.5 * float(r @ r))
+        self._cache.clear()  # keep the last one only: the Jacobian's base point
+        self._cache[key] = r
+        return r
+
+    def jacobian(self, vector: FloatArray) -> FloatArray:
+        """Forward differences, one absolute step per parameter (backwards at the upper bound)."""
+        base_r = self.residual(vector)
+        columns = []
+        for i in range(vector.size):
+            step = self.steps[i]
+            h = step if vector[i] + step <= self.upper[i] else -step
+            trial = vector.copy()
+            trial[i] += h
+            columns.append((self.residuals(self.comparisons_at(trial)) - base_r) / h)
+            self.evaluations += 1
+        return np.column_stack(columns)
+
+    def cost(self, vector: FloatArray) -> float:
+        """½‖r‖² at ``vector`` (the global stage's objective)."""
+        return 0.5 * float(np.sum(np.square(self.residual(vector))))
+
+
+def _global_stage(objective: _ClosedLoopObjective, x0: FloatArray) -> FloatArray:
+    """Differential evolution on ½‖r‖² from ``x0`` (Sobol start, fixed seed, small population)."""
+    lower, upper = objective.lower, objective.upper
+    outcome = differential_evolution(
+        objective.cost,
+        list(zip(lower, upper, strict=True)),
+        popsize=5,
+        maxiter=4,
+        init='sobol',
+        seed=0,
+        polish=False,
+        tol=1e-3,
+        x0=x0,
+    )
+    x: FloatArray = np.clip(np.asarray(outcome.x, dtype=float), lower + 1e-9, upper - 1e-9)
+    return x
+
+
+def _uncertainty(jac: FloatArray, r: FloatArray, tau: float) -> tuple[FloatArray, FloatArray]:
+    """σ_θ and the correlation matrix of the fitted parameters (module docstring).
+
+    Args:
+        jac: the Jacobian at the optimum.
+        r: the residual vector at the optimum.
+        tau: the integrated autocorrelation length τ_int.
+
+    Returns:
+        (σ per parameter, correlation matrix); NaN when JᵀJ is singular.
+    """
+    size = jac.shape[1]
+    dof = max(1, r.size - size)
+    s2 = float(r @ r) / dof
+    try:
+        cov = np.linalg.inv(jac.T @ jac) * s2 * tau
+        sigma = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        with np.errstate(invalid='ignore', divide='ignore'):
+            corr = cov / np.outer(sigma, sigma)
+    except np.linalg.LinAlgError:
+        sigma = np.full(size, math.nan)
+        corr = np.full((size, size), math.nan)
+    return sigma, corr
+
+
+def fit_runs(
     runs: Sequence[RealRun],
     *,
     model: Literal['kinematic', 'dynamic'],
@@ -445,6 +567,9 @@ def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
     global_stage: bool | None = None,
     max_evaluations: int = 30,
     on_evaluation: Callable[[int, float], None] | None = None,
+    free: Sequence[FitParameter] | None = None,
+    residuals: Callable[[Sequence[Comparison]], FloatArray] = residual_vector,
+    control_rate_hz: float = CONTROL_RATE_HZ,
 ) -> ClosedLoopFit:
     """Fit ``model`` to the real runs, closed loop (module docstring).
 
@@ -458,6 +583,13 @@ def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
             (a dynamic run costs seconds; start it from the kinematic fit instead).
         max_evaluations: evaluation budget of the local stage.
         on_evaluation: called with (evaluation count, ½‖r‖²) after every evaluation.
+        free: the free parameters (fields of the model's parameters, with bounds and steps);
+            :func:`fit_space`'s for the model and runs if None. For investigations, e.g. one
+            more physical parameter of the dynamic model.
+        residuals: the objective's residual vector of the runs' comparisons;
+            :func:`residual_vector` (the shipped objective) by default.
+        control_rate_hz: the control rate of every closed loop of the fit [Hz]
+            (:func:`~hrbr_fuzzy_nav.calibration.validate.simulate_run`).
 
     Returns:
         The fit.
@@ -466,89 +598,40 @@ def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
         SimConfigError: no runs, or an unknown model.
     """
     wall_start = time.perf_counter()
-    base, free, time_base = fit_space(model, runs)
-    names = [p.name for p in free]
-    lower = np.array([p.lower for p in free])
-    upper = np.array([p.upper for p in free])
-    count = [0]
-
-    def comparisons_at(vector: FloatArray) -> list[Comparison]:
-        params = with_fast_step(_with_values(base, names, vector))
-        return [compare_run(run, params, label=model) for run in runs]
-
-    cache: dict[tuple[float, ...], FloatArray] = {}
-
-    def residual(vector: FloatArray) -> FloatArray:
-        key = tuple(float(x) for x in np.clip(vector, lower, upper))
-        if key in cache:
-            return cache[key]
-        r = residual_vector(comparisons_at(np.array(key)))
-        count[0] += 1
-        if on_evaluation is not None:
-            on_evaluation(count[0], 0.5 * float(r @ r))
-        cache.clear()  # keep the last one only: the Jacobian's base point
-        cache[key] = r
-        return r
-
-    steps = np.array([p.step for p in free])
-
-    def jacobian(vector: FloatArray) -> FloatArray:
-        base_r = residual(vector)
-        columns = []
-        for i in range(vector.size):
-            h = steps[i] if vector[i] + steps[i] <= upper[i] else -steps[i]
-            trial = vector.copy()
-            trial[i] += h
-            columns.append((residual_vector(comparisons_at(trial)) - base_r) / h)
-            count[0] += 1
-        return np.column_stack(columns)
-
+    base, default_free, time_base = fit_space(model, runs)
+    free = tuple(free) if free is not None else default_free
     base, start = start_of_fit(model, base, start)
-    x0 = np.array(
-        [getattr(start if start is not None else base, name) for name in names], dtype=float
+    objective = _ClosedLoopObjective(
+        runs,
+        model=model,
+        base=base,
+        free=free,
+        residuals=residuals,
+        control_rate_hz=control_rate_hz,
+        on_evaluation=on_evaluation,
     )
+    lower, upper = objective.lower, objective.upper
+    origin = start if start is not None else base
+    x0 = np.array([getattr(origin, name) for name in objective.names], dtype=float)
     x0 = np.clip(x0, lower + 1e-9, upper - 1e-9)
     if global_stage if global_stage is not None else model == 'kinematic':
-        outcome = differential_evolution(
-            lambda v: 0.5 * float(np.sum(np.square(residual(v)))),
-            list(zip(lower, upper, strict=True)),
-            popsize=5,
-            maxiter=4,
-            init='sobol',
-            seed=0,
-            polish=False,
-            tol=1e-3,
-            x0=x0,
-        )
-        x0 = np.clip(np.asarray(outcome.x, dtype=float), lower + 1e-9, upper - 1e-9)
-    r0 = residual(x0)
-    result = least_squares(
-        residual,
+        x0 = _global_stage(objective, x0)
+    r0 = objective.residual(x0)
+    x, _ = bounded_least_squares(
+        objective.residual,
         x0,
-        bounds=(lower, upper),
-        method='trf',
-        jac=jacobian,
-        x_scale='jac',
-        max_nfev=max_evaluations,
+        lower=lower,
+        upper=upper,
+        jac=objective.jacobian,
+        max_evaluations=max_evaluations,
         xtol=1e-4,
         ftol=1e-6,
     )
-    x = np.asarray(result.x, dtype=float)
-    comparisons = comparisons_at(x)
-    r = residual_vector(comparisons)
-    jac = jacobian(x)
+    comparisons = objective.comparisons_at(x)
+    r = residuals(comparisons)
     tau = _autocorrelation_length(comparisons)
-    dof = max(1, r.size - x.size)
-    s2 = float(r @ r) / dof
-    try:
-        cov = np.linalg.inv(jac.T @ jac) * s2 * tau
-        sigma = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-        with np.errstate(invalid='ignore', divide='ignore'):
-            corr = cov / np.outer(sigma, sigma)
-    except np.linalg.LinAlgError:
-        sigma = np.full(x.size, math.nan)
-        corr = np.full((x.size, x.size), math.nan)
-    final = _with_values(base, names, x)
+    sigma, corr = _uncertainty(objective.jacobian(x), r, tau)
+    final = objective.params_at(x)
     if isinstance(final, KinematicParams):
         final = replace(final, dt_s=KinematicParams().dt_s)
     values = tuple(
@@ -568,7 +651,7 @@ def fit_runs(  # noqa: PLR0915 - the stages of one fit, in order
         cost=0.5 * float(r @ r),
         n_residuals=int(r.size),
         autocorrelation_samples=tau,
-        evaluations=count[0],
+        evaluations=objective.evaluations,
         wall_time_s=time.perf_counter() - wall_start,
     )
 
@@ -580,10 +663,15 @@ def leave_one_out(
     start: VehicleParams | None = None,
     global_stage: bool | None = None,
     max_evaluations: int = 40,
+    free: Sequence[FitParameter] | None = None,
+    residuals: Callable[[Sequence[Comparison]], FloatArray] = residual_vector,
+    control_rate_hz: float = CONTROL_RATE_HZ,
 ) -> list[tuple[ClosedLoopFit, Comparison]]:
     """Fit on all runs but one and predict the one left out, for every run.
 
-    ``start``, ``global_stage`` and ``max_evaluations`` go to :func:`fit_runs`.
+    ``start``, ``global_stage``, ``max_evaluations``, ``free``, ``residuals`` and
+    ``control_rate_hz`` go to :func:`fit_runs`; the run left out is predicted at
+    ``control_rate_hz`` too.
 
     Returns:
         One (fit without run k, prediction of run k) per run.
@@ -603,9 +691,16 @@ def leave_one_out(
             start=start,
             global_stage=global_stage,
             max_evaluations=max_evaluations,
+            free=free,
+            residuals=residuals,
+            control_rate_hz=control_rate_hz,
         )
         names = ', '.join(run.name for run in rest)
-        out.append((fit, compare_run(held_out, fit.params, label=f'{model} fitted on {names}')))
+        label = f'{model} fitted on {names}'
+        prediction = compare_run(
+            held_out, fit.params, label=label, control_rate_hz=control_rate_hz
+        )
+        out.append((fit, prediction))
     return out
 
 

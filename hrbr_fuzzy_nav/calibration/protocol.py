@@ -46,6 +46,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.calibration.optimise import bounded_least_squares
 from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
 from hrbr_fuzzy_nav.metrics import root_mean_square
 from sim_jackal.errors import SimConfigError
@@ -446,15 +447,13 @@ def _minimise(
     """Minimise ‖residual‖² within [lower, upper]: a delay scan, then scipy's least_squares.
 
     The delay is the first entry of the parameter vector. The scan starts the local stage near
-    the global minimum; :func:`scipy.optimize.least_squares` (trust-region reflective, bounded,
-    central differences: a one-sided difference at a kink such as a gain whose target sits on a
-    rim limit would see a zero slope) finishes.
+    the global minimum; :func:`~hrbr_fuzzy_nav.calibration.optimise.bounded_least_squares`
+    (trust-region reflective, bounded, central differences: a one-sided difference at a kink
+    such as a gain whose target sits on a rim limit would see a zero slope) finishes.
 
     Returns:
         The best parameter vector and the number of function evaluations of the local stage.
     """
-    from scipy.optimize import least_squares  # noqa: PLC0415 - scipy is heavy to import
-
     best = start.copy()
     best_r = residual(best)
     best_cost = float(best_r @ best_r)
@@ -465,19 +464,17 @@ def _minimise(
         cost = float(r @ r)
         if cost < best_cost:
             best, best_cost = trial, cost
-    result = least_squares(
+    return bounded_least_squares(
         residual,
         np.clip(best, lower, upper),
-        bounds=(lower, upper),
-        method='trf',
+        lower=lower,
+        upper=upper,
         jac='3-point',
-        x_scale='jac',
+        max_evaluations=max_iterations * (2 * best.size + 1),
         xtol=1e-12,
         ftol=1e-12,
         gtol=1e-12,
-        max_nfev=max_iterations * (2 * best.size + 1),
     )
-    return np.asarray(result.x, dtype=np.float64), int(result.nfev)
 
 
 def fit_kinematic(
@@ -587,7 +584,7 @@ def calibrate_dynamic(
         The fit, compared on the sampled v and ω (``v_mps``, ``omega_radps`` of the state).
     """
     if vehicle is None:
-        from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio is heavy
+        from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio: heavy
 
         vehicle = DynamicJackal()
     schedule, recording = record_protocol(vehicle, protocol)
@@ -625,7 +622,7 @@ def calibrate_from_bag(
         BagInputError: the bag cannot be used (from ``read_bag``).
         SimConfigError: the bag has no command topic, or too few samples.
     """
-    from hrbr_fuzzy_nav.evaluation.replay import read_bag  # noqa: PLC0415 - the bag layer
+    from hrbr_fuzzy_nav.evaluation.replay import read_bag  # noqa: PLC0415 - rosbags/mcap: heavy
 
     bag = read_bag(path, odom_topic=odom_topic, cmd_topic=cmd_topic)
     if bag.commands is None or len(bag.commands) == 0:

@@ -22,9 +22,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hrbr_fuzzy_nav.calibration.runs import course_stations, distinct_poses
+from hrbr_fuzzy_nav.control.laws import make_law
 from hrbr_fuzzy_nav.metrics import distance_to_polyline
+from hrbr_fuzzy_nav.params import LawParams
+from hrbr_fuzzy_nav.runner import run_course
 from sim_jackal.dynamic.params import JackalParams
-from sim_jackal.kinematic import KinematicParams
+from sim_jackal.kinematic import KinematicJackal, KinematicParams
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -35,6 +38,7 @@ if TYPE_CHECKING:
     from sim_jackal.base import VehicleModel
 
 __all__ = [
+    'CONTROL_RATE_HZ',
     'GRID_STEP_M',
     'Comparison',
     'SimulatedRun',
@@ -50,6 +54,9 @@ __all__ = [
 
 GRID_STEP_M = 0.1
 """Spacing of the along-course grid on which e(s) is compared [m]."""
+
+CONTROL_RATE_HZ = 50.0
+"""The control rate of a prediction [Hz]: 50 Hz, as everywhere in this project (PAPER.md §1)."""
 
 _GRID_MARGIN_M = 0.3
 
@@ -135,15 +142,15 @@ class Comparison:
 def make_model(params: VehicleParams) -> VehicleModel:
     """Build the vehicle model of ``params`` (kinematic or dynamic)."""
     if isinstance(params, KinematicParams):
-        from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-
         return KinematicJackal(params=params)
-    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio is heavy
+    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio: heavy
 
     return DynamicJackal(params)
 
 
-def simulate_run(run: RealRun, params: VehicleParams) -> SimulatedRun:
+def simulate_run(
+    run: RealRun, params: VehicleParams, *, control_rate_hz: float = CONTROL_RATE_HZ
+) -> SimulatedRun:
     """Drive the real run's law and course on the model of ``params``, closed loop, 50 Hz.
 
     The model starts at rest where the real run started (:attr:`RealRun.start`), not at the
@@ -152,14 +159,12 @@ def simulate_run(run: RealRun, params: VehicleParams) -> SimulatedRun:
     Args:
         run: the real run (its course, law and commanded speed are used).
         params: the vehicle model's parameters.
+        control_rate_hz: the control rate of the closed loop [Hz] (another rate is for
+            investigations, e.g. the rate the real poses came at).
 
     Returns:
         The simulated run, reduced like the real one.
     """
-    from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415 - keeps imports light
-    from hrbr_fuzzy_nav.params import LawParams  # noqa: PLC0415
-    from hrbr_fuzzy_nav.runner import run_course  # noqa: PLC0415
-
     law_params = LawParams(linear_velocity=run.speed_mps)
     law = make_law(run.law, law_params)
     result = run_course(
@@ -169,6 +174,7 @@ def simulate_run(run: RealRun, params: VehicleParams) -> SimulatedRun:
         speed_mps=run.speed_mps,
         max_angular_velocity=law_params.max_angular_velocity,
         far_point_k=law_params.far_point_k,
+        control_rate_hz=control_rate_hz,
     )
     x_all, y_all = result.column('x_m'), result.column('y_m')
     keep = distinct_poses(x_all, y_all)
@@ -206,9 +212,25 @@ def run_grid(run: RealRun) -> FloatArray:
     return grid
 
 
-def compare_run(run: RealRun, params: VehicleParams, *, label: str) -> Comparison:
-    """Simulate ``run`` on the model of ``params`` and compare (module docstring)."""
-    simulated = simulate_run(run, params)
+def compare_run(
+    run: RealRun,
+    params: VehicleParams,
+    *,
+    label: str,
+    control_rate_hz: float = CONTROL_RATE_HZ,
+) -> Comparison:
+    """Simulate ``run`` on the model of ``params`` and compare (module docstring).
+
+    Args:
+        run: the real run.
+        params: the vehicle model's parameters.
+        label: what predicts (:attr:`Comparison.model_label`).
+        control_rate_hz: the control rate of the closed loop [Hz] (:func:`simulate_run`).
+
+    Returns:
+        The comparison.
+    """
+    simulated = simulate_run(run, params, control_rate_hz=control_rate_hz)
     grid = run_grid(run)
     return Comparison(
         run=run,
