@@ -477,6 +477,19 @@ class _ClosedLoopObjective:
         """The model parameters with the free ones at ``vector``."""
         return _with_values(self.base, self.names, vector)
 
+    def start_vector(self, origin: VehicleParams) -> FloatArray:
+        """The free parameters of ``origin``, just inside the bounds."""
+        x0 = np.array([getattr(origin, name) for name in self.names], dtype=float)
+        clipped: FloatArray = np.clip(x0, self.lower + 1e-9, self.upper - 1e-9)
+        return clipped
+
+    def fitted_params(self, vector: FloatArray) -> VehicleParams:
+        """The model at ``vector``, a kinematic one at its own integration step again."""
+        final = self.params_at(vector)
+        if isinstance(final, KinematicParams):
+            final = replace(final, dt_s=KinematicParams().dt_s)
+        return final
+
     def comparisons_at(self, vector: FloatArray) -> list[Comparison]:
         """Every run predicted with the free parameters at ``vector``."""
         params = with_fast_step(self.params_at(vector))
@@ -610,18 +623,15 @@ def fit_runs(
         control_rate_hz=control_rate_hz,
         on_evaluation=on_evaluation,
     )
-    lower, upper = objective.lower, objective.upper
-    origin = start if start is not None else base
-    x0 = np.array([getattr(origin, name) for name in objective.names], dtype=float)
-    x0 = np.clip(x0, lower + 1e-9, upper - 1e-9)
+    x0 = objective.start_vector(start if start is not None else base)
     if global_stage if global_stage is not None else model == 'kinematic':
         x0 = _global_stage(objective, x0)
     r0 = objective.residual(x0)
     x, _ = bounded_least_squares(
         objective.residual,
         x0,
-        lower=lower,
-        upper=upper,
+        lower=objective.lower,
+        upper=objective.upper,
         jac=objective.jacobian,
         max_evaluations=max_evaluations,
         xtol=1e-4,
@@ -631,16 +641,13 @@ def fit_runs(
     r = residuals(comparisons)
     tau = _autocorrelation_length(comparisons)
     sigma, corr = _uncertainty(objective.jacobian(x), r, tau)
-    final = objective.params_at(x)
-    if isinstance(final, KinematicParams):
-        final = replace(final, dt_s=KinematicParams().dt_s)
     values = tuple(
         FittedValue(parameter=p, value=float(v), sigma=float(s), start=float(s0))
         for p, v, s, s0 in zip(free, x, sigma, x0, strict=True)
     )
     return ClosedLoopFit(
         model=model,
-        params=final,
+        params=objective.fitted_params(x),
         values=values,
         correlation=corr,
         time_base=time_base,

@@ -477,6 +477,31 @@ def _minimise(
     )
 
 
+def _channel_scales(plant: Response, source: str) -> tuple[float, float]:
+    """s_v, s_ω: the RMS of the plant's v and ω (module docstring), after checking the response.
+
+    Raises:
+        SimConfigError: arrays of unequal length, fewer than 10 samples, a value that is not
+            finite, or a plant that never moved.
+    """
+    n = plant.t_s.size
+    if not (plant.v_mps.size == n and plant.omega_radps.size == n):
+        msg = f'{source}: response arrays differ in length'
+        raise SimConfigError(msg)
+    if n < _MIN_SAMPLES:
+        msg = f'{source}: need at least {_MIN_SAMPLES} response samples, got {n}'
+        raise SimConfigError(msg)
+    if not (np.all(np.isfinite(plant.v_mps)) and np.all(np.isfinite(plant.omega_radps))):
+        msg = f'{source}: the response holds non-finite values'
+        raise SimConfigError(msg)
+    scale_v = max(root_mean_square(plant.v_mps), 1e-6)
+    scale_w = max(root_mean_square(plant.omega_radps), 1e-6)
+    if scale_v <= 1e-6 and scale_w <= 1e-6:
+        msg = f'{source}: the plant never moved; nothing to fit'
+        raise SimConfigError(msg)
+    return scale_v, scale_w
+
+
 def fit_kinematic(
     schedule: CommandSchedule,
     sample_t_s: FloatArray,
@@ -510,21 +535,8 @@ def fit_kinematic(
             in both channels, or arrays of unequal length.
     """
     initial = initial if initial is not None else KinematicParams()
+    scale_v, scale_w = _channel_scales(plant, source)
     n = plant.t_s.size
-    if not (plant.v_mps.size == n and plant.omega_radps.size == n):
-        msg = f'{source}: response arrays differ in length'
-        raise SimConfigError(msg)
-    if n < _MIN_SAMPLES:
-        msg = f'{source}: need at least {_MIN_SAMPLES} response samples, got {n}'
-        raise SimConfigError(msg)
-    if not (np.all(np.isfinite(plant.v_mps)) and np.all(np.isfinite(plant.omega_radps))):
-        msg = f'{source}: the response holds non-finite values'
-        raise SimConfigError(msg)
-    scale_v = max(root_mean_square(plant.v_mps), 1e-6)
-    scale_w = max(root_mean_square(plant.omega_radps), 1e-6)
-    if scale_v <= 1e-6 and scale_w <= 1e-6:
-        msg = f'{source}: the plant never moved; nothing to fit'
-        raise SimConfigError(msg)
     norm = 1.0 / math.sqrt(n)
     names = fitted_fields(initial)
     lower = np.array([FIT_BOUNDS[name][0] for name in names])

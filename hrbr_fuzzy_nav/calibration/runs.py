@@ -348,6 +348,60 @@ def _classify(
     return 'timed', 'distinct poses with increasing stamps'
 
 
+def _has_twist(linear_vel: FloatArray | None, angular_vel: FloatArray | None) -> bool:
+    """The odometry's twist is filled: both present, finite, and not all zero."""
+    return bool(
+        linear_vel is not None
+        and angular_vel is not None
+        and np.all(np.isfinite(linear_vel))
+        and np.all(np.isfinite(angular_vel))
+        and (np.any(linear_vel != 0.0) or np.any(angular_vel != 0.0))
+    )
+
+
+def _mean_speed(t_s: FloatArray, station_m: FloatArray) -> float | None:
+    """Mean speed along the course of a timed run: station span / duration (None if no time)."""
+    duration = float(t_s[-1] - t_s[0])
+    span = float(station_m[-1] - station_m[0])
+    return span / duration if duration > 0.0 else None
+
+
+def _start_pose(x_m: FloatArray, y_m: FloatArray) -> Pose2D:
+    """The start: the first pose, heading to the first one :data:`_START_HEADING_M` away."""
+    away = np.flatnonzero(np.hypot(x_m - x_m[0], y_m - y_m[0]) >= _START_HEADING_M)
+    ahead = int(away[0]) if away.size else x_m.size - 1
+    return Pose2D(
+        float(x_m[0]),
+        float(y_m[0]),
+        math.atan2(float(y_m[ahead] - y_m[0]), float(x_m[ahead] - x_m[0])),
+    )
+
+
+def _fittable_poses(entry: RunEntry, x_m: FloatArray, y_m: FloatArray) -> npt.NDArray[np.intp]:
+    """The indices of the distinct poses of a bag's trajectory, if there is a run to fit.
+
+    Raises:
+        SimConfigError: a single pose, less than :data:`MIN_PATH_M` driven or fewer than
+            :data:`MIN_POSES` distinct poses; the message names the entry's ``bag``.
+    """
+    where, field = str(entry.manifest), f'runs[{entry.index}].bag'
+    keep = distinct_poses(x_m, y_m)
+    if keep.size < 2:
+        problem = f'{entry.bag}: a single pose ({x_m.size} samples): nothing to fit'
+        raise _fail(where, field, problem)
+    path_m = float(np.sum(np.hypot(np.diff(x_m[keep]), np.diff(y_m[keep]))))
+    if path_m < MIN_PATH_M:
+        problem = (
+            f'{entry.bag}: no motion to fit: the robot drove {path_m:.3f} m '
+            f'(need >= {MIN_PATH_M:g} m)'
+        )
+        raise _fail(where, field, problem)
+    if keep.size < MIN_POSES:
+        problem = f'{entry.bag}: too short: {keep.size} distinct poses (need >= {MIN_POSES})'
+        raise _fail(where, field, problem)
+    return keep
+
+
 def load_run(entry: RunEntry) -> RealRun:
     """Read one manifest entry's bag and reduce it (module docstring).
 
@@ -376,29 +430,9 @@ def load_run(entry: RunEntry) -> RealRun:
         raise _fail(where, f'{prefix}bag', str(err)) from None
     trajectory = bag.trajectory
     n_samples = len(trajectory)
-    keep = distinct_poses(trajectory.x_m, trajectory.y_m)
-    if keep.size < 2:
-        raise _fail(
-            where,
-            f'{prefix}bag',
-            f'{entry.bag}: a single pose ({n_samples} samples): nothing to fit',
-        )
+    keep = _fittable_poses(entry, trajectory.x_m, trajectory.y_m)
     x_m, y_m = trajectory.x_m[keep], trajectory.y_m[keep]
     steps = np.hypot(np.diff(x_m), np.diff(y_m))
-    path_m = float(np.sum(steps))
-    if path_m < MIN_PATH_M:
-        raise _fail(
-            where,
-            f'{prefix}bag',
-            f'{entry.bag}: no motion to fit: the robot drove {path_m:.3f} m '
-            f'(need >= {MIN_PATH_M:g} m)',
-        )
-    if keep.size < MIN_POSES:
-        raise _fail(
-            where,
-            f'{prefix}bag',
-            f'{entry.bag}: too short: {keep.size} distinct poses (need >= {MIN_POSES})',
-        )
     kind, reason = _classify(trajectory.t_s[keep], n_samples, keep.size)
     station, error, n = course_stations(course, x_m, y_m, trajectory.yaw_rad[keep])
     if station[-1] - station[0] < MIN_PATH_M:
@@ -409,28 +443,11 @@ def load_run(entry: RunEntry) -> RealRun:
             'is it the course that was driven?',
         )
     q1, median, q3 = np.percentile(steps[:n], [25.0, 50.0, 75.0])
-    twist_v, twist_w = bag.odom_linear_vel, bag.odom_angular_vel
-    has_twist = bool(
-        twist_v is not None
-        and twist_w is not None
-        and np.all(np.isfinite(twist_v))
-        and np.all(np.isfinite(twist_w))
-        and (np.any(twist_v != 0.0) or np.any(twist_w != 0.0))
-    )
     t_s: FloatArray | None = None
     mean_speed: float | None = None
     if kind == 'timed':
         t_s = trajectory.t_s[keep][:n] - float(trajectory.t_s[keep][0])
-        duration = float(t_s[-1] - t_s[0])
-        span = float(station[-1] - station[0])
-        mean_speed = span / duration if duration > 0.0 else None
-    away = np.flatnonzero(np.hypot(x_m - x_m[0], y_m - y_m[0]) >= _START_HEADING_M)
-    ahead = int(away[0]) if away.size else x_m.size - 1
-    start = Pose2D(
-        float(x_m[0]),
-        float(y_m[0]),
-        math.atan2(float(y_m[ahead] - y_m[0]), float(x_m[ahead] - x_m[0])),
-    )
+        mean_speed = _mean_speed(t_s, station)
     return RealRun(
         entry=entry,
         course=course,
@@ -446,9 +463,9 @@ def load_run(entry: RunEntry) -> RealRun:
         n_samples=n_samples,
         pose_step_m=float(median),
         pose_step_spread=float((q3 - q1) / median) if median > 0.0 else math.inf,
-        has_twist=has_twist,
+        has_twist=_has_twist(bag.odom_linear_vel, bag.odom_angular_vel),
         mean_speed_mps=mean_speed,
-        start=start,
+        start=_start_pose(x_m, y_m),
     )
 
 
