@@ -28,11 +28,11 @@ import math
 
 import numpy as np
 
+from hrbr_fuzzy_nav.calibration.runs import RealRun, load_runs
 from hrbr_fuzzy_nav.control.registry import law_params, make_law
 from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 from hrbr_fuzzy_nav.runner import run_law
 from hrbr_fuzzy_nav.types import FloatArray, Pose2D
-from sim_jackal.calibration.runs import RealRun, load_runs
 from sim_jackal.dynamic.jackal import DynamicJackal
 from sim_jackal.dynamic.params import load_jackal_params
 

@@ -139,6 +139,7 @@ def test_every_data_file_inside_the_packages_is_installed() -> None:
         if isinstance(node, ast.keyword) and node.arg == 'package_data':
             assert isinstance(node.value, ast.Dict)
             for key, value in zip(node.value.keys, node.value.values, strict=True):
+                assert key is not None  # no ** in package_data
                 name = PACKAGE if isinstance(key, ast.Name) else ast.literal_eval(key)
                 patterns[name] = list(ast.literal_eval(value))
     missing = []

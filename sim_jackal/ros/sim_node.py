@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -28,6 +29,7 @@ from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
+from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.ros.conversions import (
     ns_to_stamp,
     twist_to_command,
@@ -35,16 +37,14 @@ from hrbr_fuzzy_nav.ros.conversions import (
 )
 from hrbr_fuzzy_nav.ros.parameters import check_parameters, declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, raise_if_stop_requested, stop_on_signals
+from hrbr_fuzzy_nav.types import Pose2D
 from sim_jackal.command_gate import CommandGate
 from sim_jackal.errors import SimJackalError
 from sim_jackal.settings import SIM_SETTINGS_SCHEMA
 from sim_jackal.vehicles import make_vehicle
 
 if TYPE_CHECKING:
-    from rcl_interfaces.msg import SetParametersResult
     from rclpy.parameter import Parameter
-
-    from hrbr_fuzzy_nav.types import Pose2D
 
 __all__ = ['SimNode', 'main']
 
@@ -101,8 +101,6 @@ class SimNode(Node):
 
     # -- parameters -------------------------------------------------------------------
     def _start_pose(self, values: dict[str, Any]) -> Pose2D:
-        from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-        from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
 
         course = str(values['course'])
         if course:
@@ -114,7 +112,6 @@ class SimNode(Node):
         )
 
     def _validate_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
-        from rcl_interfaces.msg import SetParametersResult  # noqa: PLC0415
 
         values = dict(self.values)
         values.update({p.name: p.value for p in parameters})

@@ -1,7 +1,7 @@
 """Predict real runs with a vehicle model, closed loop, and compare in space (issue 10 §2).
 
-For each real run (:class:`~sim_jackal.calibration.runs.RealRun`) the same law drives the same
-course on the model (:func:`hrbr_fuzzy_nav.runner.run_course`, 50 Hz control as everywhere in
+For each real run (:class:`~hrbr_fuzzy_nav.calibration.runs.RealRun`) the same law drives the same
+course on the model (:func:`hrbr_fuzzy_nav.runner.run_law`, 50 Hz control as everywhere in
 this project) and the two runs are compared where users compare them:
 
 * the paper's metrics (PAPER.md §7): RMSE and max |dist_err_line|, CCT = path length / speed,
@@ -21,20 +21,23 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.calibration.runs import course_stations, distinct_poses
+from hrbr_fuzzy_nav.control.registry import law_params
 from hrbr_fuzzy_nav.metrics import distance_to_polyline
-from sim_jackal.calibration.runs import course_stations, distinct_poses
+from hrbr_fuzzy_nav.runner import run_law
 from sim_jackal.dynamic.params import JackalParams
-from sim_jackal.kinematic import KinematicParams
+from sim_jackal.kinematic import KinematicJackal, KinematicParams
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
+    from hrbr_fuzzy_nav.calibration.runs import RealRun
     from hrbr_fuzzy_nav.metrics import Score
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.base import VehicleModel
-    from sim_jackal.calibration.runs import RealRun
 
 __all__ = [
+    'CONTROL_RATE_HZ',
     'GRID_STEP_M',
     'Comparison',
     'SimulatedRun',
@@ -50,6 +53,9 @@ __all__ = [
 
 GRID_STEP_M = 0.1
 """Spacing of the along-course grid on which e(s) is compared [m]."""
+
+CONTROL_RATE_HZ = 50.0
+"""The control rate of a prediction [Hz]: 50 Hz, as everywhere in this project (PAPER.md §1)."""
 
 _GRID_MARGIN_M = 0.3
 
@@ -135,15 +141,15 @@ class Comparison:
 def make_model(params: VehicleParams) -> VehicleModel:
     """Build the vehicle model of ``params`` (kinematic or dynamic)."""
     if isinstance(params, KinematicParams):
-        from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-
         return KinematicJackal(params=params)
-    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio is heavy
+    from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio: heavy
 
     return DynamicJackal(params)
 
 
-def simulate_run(run: RealRun, params: VehicleParams) -> SimulatedRun:
+def simulate_run(
+    run: RealRun, params: VehicleParams, *, control_rate_hz: float = CONTROL_RATE_HZ
+) -> SimulatedRun:
     """Drive the real run's law and course on the model of ``params``, closed loop, 50 Hz.
 
     The model starts at rest where the real run started (:attr:`RealRun.start`), not at the
@@ -152,17 +158,17 @@ def simulate_run(run: RealRun, params: VehicleParams) -> SimulatedRun:
     Args:
         run: the real run (its course, law and commanded speed are used).
         params: the vehicle model's parameters.
+        control_rate_hz: the control rate of the closed loop [Hz] (another rate is for
+            investigations, e.g. the rate the real poses came at).
 
     Returns:
         The simulated run, reduced like the real one.
     """
-    from hrbr_fuzzy_nav.control.registry import law_params  # noqa: PLC0415 - keeps imports light
-    from hrbr_fuzzy_nav.runner import run_law  # noqa: PLC0415
-
     result = run_law(
         replace(run.course, start=run.start),
         law_params(run.law, speed_mps=run.speed_mps),
         make_model(params),
+        control_rate_hz=control_rate_hz,
     )
     x_all, y_all = result.column('x_m'), result.column('y_m')
     keep = distinct_poses(x_all, y_all)
@@ -200,9 +206,25 @@ def run_grid(run: RealRun) -> FloatArray:
     return grid
 
 
-def compare_run(run: RealRun, params: VehicleParams, *, label: str) -> Comparison:
-    """Simulate ``run`` on the model of ``params`` and compare (module docstring)."""
-    simulated = simulate_run(run, params)
+def compare_run(
+    run: RealRun,
+    params: VehicleParams,
+    *,
+    label: str,
+    control_rate_hz: float = CONTROL_RATE_HZ,
+) -> Comparison:
+    """Simulate ``run`` on the model of ``params`` and compare (module docstring).
+
+    Args:
+        run: the real run.
+        params: the vehicle model's parameters.
+        label: what predicts (:attr:`Comparison.model_label`).
+        control_rate_hz: the control rate of the closed loop [Hz] (:func:`simulate_run`).
+
+    Returns:
+        The comparison.
+    """
+    simulated = simulate_run(run, params, control_rate_hz=control_rate_hz)
     grid = run_grid(run)
     return Comparison(
         run=run,

@@ -46,6 +46,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hrbr_fuzzy_nav.calibration.optimise import bounded_least_squares
 from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
 from hrbr_fuzzy_nav.metrics import root_mean_square
 from sim_jackal.errors import SimConfigError
@@ -446,15 +447,13 @@ def _minimise(
     """Minimise ‖residual‖² within [lower, upper]: a delay scan, then scipy's least_squares.
 
     The delay is the first entry of the parameter vector. The scan starts the local stage near
-    the global minimum; :func:`scipy.optimize.least_squares` (trust-region reflective, bounded,
-    central differences: a one-sided difference at a kink such as a gain whose target sits on a
-    rim limit would see a zero slope) finishes.
+    the global minimum; :func:`~hrbr_fuzzy_nav.calibration.optimise.bounded_least_squares`
+    (trust-region reflective, bounded, central differences: a one-sided difference at a kink
+    such as a gain whose target sits on a rim limit would see a zero slope) finishes.
 
     Returns:
         The best parameter vector and the number of function evaluations of the local stage.
     """
-    from scipy.optimize import least_squares  # noqa: PLC0415 - scipy is heavy to import
-
     best = start.copy()
     best_r = residual(best)
     best_cost = float(best_r @ best_r)
@@ -465,19 +464,42 @@ def _minimise(
         cost = float(r @ r)
         if cost < best_cost:
             best, best_cost = trial, cost
-    result = least_squares(
+    return bounded_least_squares(
         residual,
         np.clip(best, lower, upper),
-        bounds=(lower, upper),
-        method='trf',
+        lower=lower,
+        upper=upper,
         jac='3-point',
-        x_scale='jac',
+        max_evaluations=max_iterations * (2 * best.size + 1),
         xtol=1e-12,
         ftol=1e-12,
         gtol=1e-12,
-        max_nfev=max_iterations * (2 * best.size + 1),
     )
-    return np.asarray(result.x, dtype=np.float64), int(result.nfev)
+
+
+def _channel_scales(plant: Response, source: str) -> tuple[float, float]:
+    """s_v, s_ω: the RMS of the plant's v and ω (module docstring), after checking the response.
+
+    Raises:
+        SimConfigError: arrays of unequal length, fewer than 10 samples, a value that is not
+            finite, or a plant that never moved.
+    """
+    n = plant.t_s.size
+    if not (plant.v_mps.size == n and plant.omega_radps.size == n):
+        msg = f'{source}: response arrays differ in length'
+        raise SimConfigError(msg)
+    if n < _MIN_SAMPLES:
+        msg = f'{source}: need at least {_MIN_SAMPLES} response samples, got {n}'
+        raise SimConfigError(msg)
+    if not (np.all(np.isfinite(plant.v_mps)) and np.all(np.isfinite(plant.omega_radps))):
+        msg = f'{source}: the response holds non-finite values'
+        raise SimConfigError(msg)
+    scale_v = max(root_mean_square(plant.v_mps), 1e-6)
+    scale_w = max(root_mean_square(plant.omega_radps), 1e-6)
+    if scale_v <= 1e-6 and scale_w <= 1e-6:
+        msg = f'{source}: the plant never moved; nothing to fit'
+        raise SimConfigError(msg)
+    return scale_v, scale_w
 
 
 def fit_kinematic(
@@ -513,21 +535,8 @@ def fit_kinematic(
             in both channels, or arrays of unequal length.
     """
     initial = initial if initial is not None else KinematicParams()
+    scale_v, scale_w = _channel_scales(plant, source)
     n = plant.t_s.size
-    if not (plant.v_mps.size == n and plant.omega_radps.size == n):
-        msg = f'{source}: response arrays differ in length'
-        raise SimConfigError(msg)
-    if n < _MIN_SAMPLES:
-        msg = f'{source}: need at least {_MIN_SAMPLES} response samples, got {n}'
-        raise SimConfigError(msg)
-    if not (np.all(np.isfinite(plant.v_mps)) and np.all(np.isfinite(plant.omega_radps))):
-        msg = f'{source}: the response holds non-finite values'
-        raise SimConfigError(msg)
-    scale_v = max(root_mean_square(plant.v_mps), 1e-6)
-    scale_w = max(root_mean_square(plant.omega_radps), 1e-6)
-    if scale_v <= 1e-6 and scale_w <= 1e-6:
-        msg = f'{source}: the plant never moved; nothing to fit'
-        raise SimConfigError(msg)
     norm = 1.0 / math.sqrt(n)
     names = fitted_fields(initial)
     lower = np.array([FIT_BOUNDS[name][0] for name in names])
@@ -587,7 +596,7 @@ def calibrate_dynamic(
         The fit, compared on the sampled v and ω (``v_mps``, ``omega_radps`` of the state).
     """
     if vehicle is None:
-        from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio is heavy
+        from sim_jackal.dynamic.jackal import DynamicJackal  # noqa: PLC0415 - Pinocchio: heavy
 
         vehicle = DynamicJackal()
     schedule, recording = record_protocol(vehicle, protocol)
@@ -625,7 +634,7 @@ def calibrate_from_bag(
         BagInputError: the bag cannot be used (from ``read_bag``).
         SimConfigError: the bag has no command topic, or too few samples.
     """
-    from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag  # noqa: PLC0415 - the bag layer
+    from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag  # noqa: PLC0415 - rosbags/mcap: heavy
 
     bag = read_bag(path, odom_topic=odom_topic, cmd_topic=cmd_topic)
     if bag.commands is None or len(bag.commands) == 0:
