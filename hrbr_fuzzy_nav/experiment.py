@@ -19,7 +19,20 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.plotting import PlotRun
     from hrbr_fuzzy_nav.runner import RunResult
 
-__all__ = ['RunSpec', 'execute_run', 'plot_results', 'result_plot_run']
+__all__ = [
+    'DEFAULT_MAX_CROSS_TRACK_ERROR_M',
+    'RunSpec',
+    'execute_run',
+    'plot_results',
+    'result_plot_run',
+]
+
+DEFAULT_MAX_CROSS_TRACK_ERROR_M = 5.0
+"""The geofence of a simulated run [m]: abort when |dist_err_line| exceeds it (issue 17 §6).
+
+No shipped run comes within a metre of it; it stops a run that has left the course (a
+free-running simulator once drove 1.3 km away) instead of driving on to the time limit.
+``hrbr-nav run`` and ``hrbr-nav closed-loop`` take ``--max-cross-track-error`` (0 = off)."""
 
 
 @dataclass(frozen=True)
@@ -46,6 +59,8 @@ class RunSpec:
             None.
         speed_ramp_time_s: speed ramp from rest over this time [s]; 0 = off.
         speed_ramp_distance_m: or over this distance of the nominal profile [m]; 0 = off.
+        max_cross_track_error_m: geofence: abort when |dist_err_line| exceeds it [m];
+            0 = off.
     """
 
     course_name: str
@@ -65,6 +80,7 @@ class RunSpec:
     start_pose: tuple[float, float, float] | None = None
     speed_ramp_time_s: float = 0.0
     speed_ramp_distance_m: float = 0.0
+    max_cross_track_error_m: float = DEFAULT_MAX_CROSS_TRACK_ERROR_M
 
     def with_field_options(
         self,
@@ -73,14 +89,16 @@ class RunSpec:
         start_pose: tuple[float, float, float] | None = None,
         speed_ramp_time_s: float = 0.0,
         speed_ramp_distance_m: float = 0.0,
+        max_cross_track_error_m: float = DEFAULT_MAX_CROSS_TRACK_ERROR_M,
     ) -> RunSpec:
-        """Return a copy with the anchoring and speed-ramp options (issue 12)."""
+        """Return a copy with the anchoring, speed-ramp and geofence options (issue 12)."""
         return replace(
             self,
             course_frame=course_frame,
             start_pose=start_pose,
             speed_ramp_time_s=speed_ramp_time_s,
             speed_ramp_distance_m=speed_ramp_distance_m,
+            max_cross_track_error_m=max_cross_track_error_m,
         )
 
     @classmethod
@@ -120,7 +138,8 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         CourseError: also when the course's speed is out of range.
         SimConfigError: a vehicle parameter is invalid.
     """
-    from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415 - keeps imports light
+    from hrbr_fuzzy_nav.control.geofence import Geofence  # noqa: PLC0415 - keeps imports light
+    from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415
     from hrbr_fuzzy_nav.control.ramp import SpeedRamp  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415
@@ -154,6 +173,11 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         delay_s=spec.delay_s,
         config_path=None if spec.vehicle_config is None else Path(spec.vehicle_config),
     )
+    geofence = (
+        Geofence(max_cross_track_error=spec.max_cross_track_error_m)
+        if spec.max_cross_track_error_m > 0.0
+        else None
+    )
     limit_s = (
         spec.max_time_s if spec.max_time_s is not None else default_max_time_s(course, speed_mps)
     )
@@ -171,6 +195,7 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
             on_progress=on_progress,
             start=start,
             ramp=ramp,
+            geofence=geofence,
         )
 
     if not show_progress:

@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from pathlib import Path
 
     from hrbr_fuzzy_nav.control.base import PathTracker
+    from hrbr_fuzzy_nav.control.geofence import Geofence
     from hrbr_fuzzy_nav.control.ramp import SpeedRamp
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
@@ -62,6 +63,8 @@ class RunResult:
         score: the metrics of the run.
         sim_time_s: simulated time covered [s].
         wall_time_s: wall-clock time the run took [s].
+        abort_reason: why the run was aborted (the geofence, with the value and the limit);
+            '' when it was not.
     """
 
     course: str
@@ -72,6 +75,7 @@ class RunResult:
     score: Score
     sim_time_s: float
     wall_time_s: float
+    abort_reason: str = ''
 
     def column(self, name: str) -> FloatArray:
         """Return the trace column called ``name`` (one of :data:`TRACE_COLUMNS`)."""
@@ -87,6 +91,8 @@ class RunResult:
             **self.score.to_dict(),
             'sim_time_s': self.sim_time_s,
             'wall_time_s': self.wall_time_s,
+            'aborted': bool(self.abort_reason),
+            'abort_reason': self.abort_reason,
         }
 
 
@@ -108,6 +114,7 @@ def run_course(
     on_progress: Callable[[float], None] | None = None,
     start: Pose2D | None = None,
     ramp: SpeedRamp | None = None,
+    geofence: Geofence | None = None,
 ) -> RunResult:
     """Drive ``course`` with ``law`` on ``vehicle`` and score the run.
 
@@ -124,6 +131,8 @@ def run_course(
         start: where the vehicle starts; ``course.start`` if None.
         ramp: speed ramp applied to the law's command from t = 0 (the supervisor's
             :class:`~hrbr_fuzzy_nav.control.ramp.SpeedRamp`); None = off.
+        geofence: abort the run (recorded in :attr:`RunResult.abort_reason`) at the first
+            step whose errors are outside it, as the controller node does; None = off.
 
     Raises:
         ParamError: a non-positive control rate or time limit.
@@ -141,6 +150,7 @@ def run_course(
     state = vehicle.reset(x_m=start.x, y_m=start.y, yaw_rad=start.yaw)
     law.reset(course.waypoints)
     rows: list[tuple[float, ...]] = []
+    abort_reason = ''
     wall_start = time.perf_counter()
     for step in range(max_steps + 1):
         t_s = step * period_s
@@ -165,7 +175,9 @@ def run_course(
                 float(diag.segment),
             )
         )
-        if diag.complete or step == max_steps:
+        if geofence is not None:
+            abort_reason = geofence.violation(errors)
+        if diag.complete or abort_reason or step == max_steps:
             break
         state = vehicle.step(command.linear_vel, command.angular_vel, period_s)
         if on_progress is not None:
@@ -190,6 +202,7 @@ def run_course(
         score=run_score,
         sim_time_s=float(trace[-1, 0]),
         wall_time_s=wall_time_s,
+        abort_reason=abort_reason,
     )
 
 

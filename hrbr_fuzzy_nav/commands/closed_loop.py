@@ -14,6 +14,8 @@ from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
 from hrbr_fuzzy_nav.commands.run import (
     DEFAULT_COURSE,
     add_anchoring_arguments,
+    add_geofence_argument,
+    check_geofence_argument,
     default_delays_text,
     start_pose_argument,
 )
@@ -70,7 +72,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         type=float,
         default=None,
         metavar='R',
-        help='free-running at real-time factor R instead of lockstep',
+        help='free-running at real-time factor R > 0 instead of lockstep (1 = real time)',
     )
     parser.add_argument(
         '--speed',
@@ -97,7 +99,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=None,
         help='new folder for the bag and logs (default runs/<course>_<law>_<t>)',
     )
-    parser.add_argument('--domain-id', type=int, default=None, help='ROS_DOMAIN_ID to use')
+    parser.add_argument(
+        '--domain-id',
+        type=int,
+        default=None,
+        help='ROS_DOMAIN_ID to use (default: a free id in 1-101, reserved for the run)',
+    )
     parser.add_argument(
         '--plot',
         type=Path,
@@ -107,8 +114,11 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         '--json', action='store_true', help='print one JSON object per law, one per line'
     )
-    parser.add_argument('--timeout', type=float, default=1800.0, help='wall-clock limit [s]')
+    parser.add_argument(
+        '--timeout', type=float, default=1800.0, help='wall-clock limit [s] (default 1800)'
+    )
     add_anchoring_arguments(parser)
+    add_geofence_argument(parser)
     parser.add_argument(
         '--fis',
         type=Path,
@@ -128,8 +138,16 @@ def check_arguments(args: argparse.Namespace) -> None:
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
 
+    if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0.0):
+        # 0 would be the simulator's "as fast as possible" without lockstep: it free-runs ahead
+        # of the controller, and the robot leaves the course (issue 17 §6).
+        msg = (
+            f'--rate: must be a finite real-time factor > 0 (1 = real time; without --rate the '
+            f'run is in lockstep, as fast as the processes allow), got {args.rate!r}'
+        )
+        raise InputError(msg)
+    check_geofence_argument(args)
     for option, value, low, low_ok in (
-        ('--rate', args.rate, 0.0, True),
         ('--delay', args.delay, 0.0, True),
         ('--timeout', args.timeout, 0.0, False),
     ):
@@ -186,11 +204,16 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             log=None if args.json else sys.stderr,
             course_frame=args.course_frame,
             start_pose=start_pose_argument(args),
-            extra_parameters=(
-                {'hrbr_controller': {'fis_file': str(args.fis.resolve())}}
-                if args.fis is not None and law == 'hrbr_fuzzy'
-                else None
-            ),
+            extra_parameters={
+                'hrbr_controller': {
+                    'max_cross_track_error': float(args.max_cross_track_error),
+                    **(
+                        {'fis_file': str(args.fis.resolve())}
+                        if args.fis is not None and law == 'hrbr_fuzzy'
+                        else {}
+                    ),
+                }
+            },
         )
         results.append(result)
         if args.json:
@@ -225,14 +248,20 @@ def format_closed_loop_table(course: str, model: str, results: Sequence[ClosedLo
     for r in results:
         s = r.score
         law = str(s.get('law'))
+        done = 'abort' if s.get('aborted') else 'yes' if s.get('completed') else 'no'
         row = (
-            f'{law:14s} {"yes" if s.get("completed") else "no":5s} '
+            f'{law:14s} {done:5s} '
             f'{_number(s.get("rmse_m"))} {_number(s.get("max_error_m"))} {_number(s.get("cct_s"))}'
         )
         if paper and law in paper:
             p = paper[law]
             row += f'   {p.rmse_m:.4f} / {p.max_error_m:.4f} / {p.cct_s}'
         lines.append(row)
+    lines.extend(
+        f'  {r.score.get("law")} aborted: {r.score.get("abort_reason") or "aborted"}'
+        for r in results
+        if r.score.get('aborted')
+    )
     lines.extend(f'  bag {r.bag_path} ({r.wall_time_s:.1f} s wall)' for r in results)
     return '\n'.join(lines)
 

@@ -19,8 +19,10 @@ if TYPE_CHECKING:
 
 __all__ = [
     'add_anchoring_arguments',
+    'add_geofence_argument',
     'add_law_arguments',
     'add_model_arguments',
+    'check_geofence_argument',
     'check_run_options',
     'format_score_table',
     'register',
@@ -29,6 +31,9 @@ __all__ = [
 
 MODEL_NAMES = ('kinematic', 'dynamic')
 
+
+MAX_GEOFENCE_M = 100.0
+"""The largest ``--max-cross-track-error``: the controller's ``max_cross_track_error`` range."""
 
 DEFAULT_COURSE = 'course2_c'
 """The course of ``run`` and ``closed-loop`` without ``--course`` (said in their ``--help``)."""
@@ -229,7 +234,38 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar='M',
         help='... or over M metres of the nominal profile (default 0 = off)',
     )
+    add_geofence_argument(parser)
     parser.set_defaults(handler=run_command)
+
+
+def add_geofence_argument(parser: argparse.ArgumentParser) -> None:
+    """Add ``--max-cross-track-error`` (issue 17 §6), shared by run and closed-loop."""
+    from hrbr_fuzzy_nav.experiment import DEFAULT_MAX_CROSS_TRACK_ERROR_M  # noqa: PLC0415
+
+    parser.add_argument(
+        '--max-cross-track-error',
+        type=float,
+        default=DEFAULT_MAX_CROSS_TRACK_ERROR_M,
+        metavar='M',
+        help='geofence: abort the run (reported as aborted) when |dist_err_line| exceeds M '
+        f'metres (default {DEFAULT_MAX_CROSS_TRACK_ERROR_M:g}; 0 = off)',
+    )
+
+
+def check_geofence_argument(args: argparse.Namespace) -> float:
+    """Return ``--max-cross-track-error`` [m], checked.
+
+    Raises:
+        InputError: a negative or non-finite value.
+    """
+    value = float(args.max_cross_track_error)
+    if not (math.isfinite(value) and 0.0 <= value <= MAX_GEOFENCE_M):
+        msg = (
+            f'--max-cross-track-error: must be a finite number in [0, {MAX_GEOFENCE_M:g}] m '
+            f'(0 = off), got {value!r}'
+        )
+        raise InputError(msg)
+    return value
 
 
 def format_score_table(result: RunResult) -> str:
@@ -248,6 +284,8 @@ def format_score_table(result: RunResult) -> str:
         f'  saturation fraction  {s.saturation_fraction:.3f}',
         f'  sim / wall time      {result.sim_time_s:.2f} s / {result.wall_time_s:.2f} s',
     ]
+    if result.abort_reason:
+        lines.append(f'  aborted              {result.abort_reason}')
     return '\n'.join(lines)
 
 
@@ -261,6 +299,7 @@ def run_command(args: argparse.Namespace) -> int:
     if args.trace is not None:
         check_output_file(args.trace, '--trace')
     start = start_pose_argument(args)
+    geofence_m = check_geofence_argument(args)
     for option, value in (
         ('--speed-ramp-time', args.speed_ramp_time),
         ('--speed-ramp-distance', args.speed_ramp_distance),
@@ -273,6 +312,7 @@ def run_command(args: argparse.Namespace) -> int:
         start_pose=None if start is None else (start.x, start.y, start.yaw),
         speed_ramp_time_s=args.speed_ramp_time,
         speed_ramp_distance_m=args.speed_ramp_distance,
+        max_cross_track_error_m=geofence_m,
     )
     result = execute_run(spec, show_progress=not args.json)
     if args.trace is not None:
