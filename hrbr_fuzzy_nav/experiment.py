@@ -16,13 +16,16 @@ if TYPE_CHECKING:
     import argparse
     from collections.abc import Callable, Sequence
 
+    from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.plotting import PlotRun
     from hrbr_fuzzy_nav.runner import RunResult
+    from hrbr_fuzzy_nav.types import Pose2D
 
 __all__ = [
     'DEFAULT_MAX_CROSS_TRACK_ERROR_M',
     'RunSpec',
     'execute_run',
+    'placed_course',
     'plot_results',
     'result_plot_run',
 ]
@@ -125,6 +128,29 @@ class RunSpec:
         return asdict(self)
 
 
+def placed_course(spec: RunSpec) -> tuple[Course, Pose2D]:
+    """Return the course of ``spec`` as the run sees it (placed with ``start_pose``) and the start.
+
+    The one course a run is driven on, scored against and drawn over (issue 17 §6: plots
+    drew the course as written beside a run placed elsewhere).
+
+    Raises:
+        CourseError: the course cannot be loaded.
+    """
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415 - keeps imports light
+    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415
+        place_course,
+        placement_for_start,
+    )
+    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
+
+    course = load_course(spec.course_name)
+    start = course.start if spec.start_pose is None else Pose2D(*spec.start_pose)
+    if spec.course_frame == 'start_pose':
+        course = place_course(course, placement_for_start(course.start, start))
+    return course, start
+
+
 def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
     """Load the course, build the law and the vehicle, and run the closed loop.
 
@@ -141,16 +167,10 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
     from hrbr_fuzzy_nav.control.geofence import Geofence  # noqa: PLC0415 - keeps imports light
     from hrbr_fuzzy_nav.control.laws import make_law  # noqa: PLC0415
     from hrbr_fuzzy_nav.control.ramp import SpeedRamp  # noqa: PLC0415
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415
-        place_course,
-        placement_for_start,
-    )
     from hrbr_fuzzy_nav.runner import default_max_time_s, run_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
-    course = load_course(spec.course_name)
+    course, start = placed_course(spec)
     speed_mps = resolve_speed(spec.speed_mps, course=course)
     params = LawParams(
         linear_velocity=speed_mps,
@@ -165,9 +185,6 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         ramp_distance_m=spec.speed_ramp_distance_m,
         speed_mps=speed_mps,
     )
-    start = course.start if spec.start_pose is None else Pose2D(*spec.start_pose)
-    if spec.course_frame == 'start_pose':
-        course = place_course(course, placement_for_start(course.start, start))
     vehicle = make_vehicle(
         spec.model,
         delay_s=spec.delay_s,
@@ -231,12 +248,20 @@ def result_plot_run(result: RunResult, *, label: str | None = None) -> PlotRun:
     )
 
 
-def plot_results(course_name: str, results: Sequence[RunResult], out_path: Path) -> None:
-    """Draw the course, each run's trajectory and ω(t) into one PNG."""
+def plot_results(course: Course | str, results: Sequence[RunResult], out_path: Path) -> None:
+    """Draw the course, each run's trajectory and ω(t) into one PNG.
+
+    Args:
+        course: the course the runs were driven on, as placed (:func:`placed_course`); a name
+            or path is loaded as written (the ``odom`` frame).
+        results: the runs.
+        out_path: the PNG to write.
+    """
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
-    course = load_course(course_name)
+    if isinstance(course, str):
+        course = load_course(course)
     models = sorted({r.model for r in results})
     laws = list(dict.fromkeys(r.law for r in results))
     plot_runs(

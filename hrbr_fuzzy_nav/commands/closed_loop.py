@@ -226,7 +226,7 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             }
             print(json.dumps(payload, sort_keys=True, default=str))
     if args.plot is not None:
-        _plot(args.course, results, args.plot, model=args.model)
+        _plot(args.course, results, args.plot, model=args.model, course_frame=args.course_frame)
     if not args.json:
         print(format_closed_loop_table(args.course, args.model, results))
         if args.plot is not None:
@@ -270,18 +270,34 @@ def _number(value: object) -> str:
     return f'{value:8.4f}' if isinstance(value, float) else f'{value!s:>8s}'
 
 
-def _plot(course: str, results: Sequence[ClosedLoopResult], out_path: Path, *, model: str) -> None:
-    from hrbr_fuzzy_nav.evaluation.replay import plot_run, read_bag  # noqa: PLC0415
+def _plot(
+    course: str,
+    results: Sequence[ClosedLoopResult],
+    out_path: Path,
+    *,
+    model: str,
+    course_frame: str | None,
+) -> None:
+    """Draw every law's run over the course placed as the evaluator scored it."""
+    from hrbr_fuzzy_nav.evaluation.replay import (  # noqa: PLC0415
+        plot_run,
+        read_bag,
+        resolve_placement,
+    )
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.placement import place_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
+    bags = [read_bag(r.bag_path) for r in results]
     loaded = load_course(course)
+    # Every law starts from the same pose, so their bags record the same placement.
+    loaded = place_course(loaded, resolve_placement(bags[0], loaded, course_frame))
     runs = [
         plot_run(
-            read_bag(r.bag_path),
+            bag,
             label=f'{r.score.get("law")} (RMSE {_number(r.score.get("rmse_m")).strip()} m)',
         )
-        for r in results
+        for bag, r in zip(bags, results, strict=True)
     ]
     out_path.parent.mkdir(parents=True, exist_ok=True)
     laws = ', '.join(str(r.score.get('law')) for r in results)

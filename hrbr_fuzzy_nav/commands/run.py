@@ -320,9 +320,9 @@ def run_command(args: argparse.Namespace) -> int:
 
         write_trace_csv(result, args.trace)
     if args.plot is not None:
-        from hrbr_fuzzy_nav.experiment import plot_results  # noqa: PLC0415
+        from hrbr_fuzzy_nav.experiment import placed_course, plot_results  # noqa: PLC0415
 
-        plot_results(spec.course_name, [result], args.plot)
+        plot_results(placed_course(spec)[0], [result], args.plot)
     if args.json:
         print(json.dumps(result.to_dict(), sort_keys=True))
     else:
