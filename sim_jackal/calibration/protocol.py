@@ -623,15 +623,28 @@ def calibrate_from_bag(
 
     Raises:
         BagInputError: the bag cannot be used (from ``read_bag``).
-        SimConfigError: the bag has no command topic, or too few samples.
+        SimConfigError: the bag has no command topic, its odometry is pose-only
+            (:func:`~sim_jackal.calibration.runs.classify_poses`), or too few samples.
     """
     from hrbr_fuzzy_nav.evaluation.replay import read_bag  # noqa: PLC0415 - the bag layer
+    from sim_jackal.calibration.runs import classify_poses  # noqa: PLC0415
 
     bag = read_bag(path, odom_topic=odom_topic, cmd_topic=cmd_topic)
     if bag.commands is None or len(bag.commands) == 0:
         msg = f'{path}: no velocity command topic found; a fit needs commands and odometry'
         raise SimConfigError(msg)
     trajectory = bag.trajectory
+    kind, reason = classify_poses(trajectory.t_s, trajectory.x_m, trajectory.y_m)
+    if kind == 'pose-only':
+        # Rates from stamps that are not pose times fit nonsense (on the paper's pp_C log:
+        # speed_gain 0.36, a residual of 2.68 m/s); the closed-loop fit compares in space.
+        msg = (
+            f'{path}: {bag.odom_topic}: a pose-only recording ({reason}), so its velocities '
+            'cannot be fitted step by step; fit it closed loop instead: hrbr-nav sim calibrate '
+            '--from-runs RUNS.yaml --model kinematic (README "Calibrate the simulator to your '
+            'robot")'
+        )
+        raise SimConfigError(msg)
     t0_s = float(trajectory.t_s[0])
     sample_t_s = trajectory.t_s - t0_s
     schedule = CommandSchedule(

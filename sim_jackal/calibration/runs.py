@@ -61,6 +61,7 @@ __all__ = [
     'Manifest',
     'RealRun',
     'RunEntry',
+    'classify_poses',
     'course_stations',
     'distinct_poses',
     'load_manifest',
@@ -329,6 +330,25 @@ def course_stations(
             n = k + 1
             break
     return station[:n], error[:n], n
+
+
+def classify_poses(
+    t_s: FloatArray, x_m: FloatArray, y_m: FloatArray
+) -> tuple[Literal['timed', 'pose-only'], str]:
+    """Say whether odometry samples are ``timed`` or ``pose-only`` (module docstring), and why.
+
+    The one test ``--from-runs`` and ``--from-bag`` both apply (issue 17 §6).
+
+    Args:
+        t_s: the stamps [s].
+        x_m: positions x [m].
+        y_m: positions y [m].
+
+    Returns:
+        The kind and a one-line reason.
+    """
+    keep = distinct_poses(x_m, y_m)
+    return _classify(t_s[keep], len(t_s), keep.size)
 
 
 def _classify(

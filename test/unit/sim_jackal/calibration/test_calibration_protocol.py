@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 import math
 from typing import TYPE_CHECKING
 
@@ -387,3 +388,35 @@ def test_cli_quick_dynamic_json(tmp_path: Path, capsys: pytest.CaptureFixture[st
     printed = capsys.readouterr().out
     assert '"rms_v_mps"' in printed
     assert "protocol 'quick'" in out.read_text(encoding='utf-8')
+
+
+def _pose_only(recording: Recording, rows_per_pose: int = 10) -> Recording:
+    """The recording as the paper's Simulink logger wrote it: each pose over several rows."""
+    n = recording.t_s.size * rows_per_pose
+    period_s = float(recording.t_s[1] - recording.t_s[0]) / rows_per_pose
+    return replace(
+        recording,
+        t_s=period_s * np.arange(1, n + 1, dtype=np.float64),
+        **{
+            name: np.repeat(getattr(recording, name), rows_per_pose)
+            for name in ('x_m', 'y_m', 'yaw_rad', 'v_mps', 'omega_radps')
+        },
+    )
+
+
+def test_a_pose_only_bag_is_refused_and_the_closed_loop_fit_named(
+    tmp_path: Path,
+    dynamic_quick: tuple[CommandSchedule, Recording],
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # Issue 17 §6: on the paper's pp_C log the step fit wrote speed_gain 0.36 (residual 2.68 m/s).
+    schedule, recording = dynamic_quick
+    _write_bag(tmp_path / 'bag', schedule, _pose_only(recording))
+    out = tmp_path / 'k.yaml'
+    assert main(['sim', 'calibrate', '--from-bag', str(tmp_path / 'bag'), '-o', str(out)]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1
+    assert err[0].startswith(f'error: {tmp_path / "bag"}: /odometry/filtered: a pose-only ')
+    assert '90 % of the samples repeat the previous pose' in err[0]
+    assert 'hrbr-nav sim calibrate --from-runs RUNS.yaml' in err[0]
+    assert not out.exists()
