@@ -71,7 +71,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
             'Tune the HRBR fuzzy membership functions (or the pure pursuit lookahead) with '
             'seeded CMA-ES on training courses, robust to the plant (several delay / speed '
             'variants around the preset), and report before/after on training and hold-out '
-            'courses on the kinematic and the dynamic preset.'
+            'courses on the kinematic and the dynamic preset. The hold-out courses are always '
+            'checked on the kinematic preset: a warning says on which ones the tuned law is '
+            'worse than the default. The presets default to the simulation models '
+            '(config/kinematic.yaml, config/jackal.yaml), not the real-robot ones.'
         ),
     )
     parser.add_argument('--courses', nargs='+', required=True, help='training courses')
@@ -83,7 +86,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--vehicle-config',
         type=Path,
         default=None,
-        help='kinematic preset YAML for tuning and the report (default: config/kinematic.yaml)',
+        help='kinematic preset YAML for tuning and the report (default: config/kinematic.yaml, '
+        "the simulation's default model, NOT the real-robot preset config/kinematic_real.yaml "
+        'that docs/tuning.md tunes on)',
     )
     parser.add_argument(
         '--dynamic-config',
@@ -165,6 +170,7 @@ def tune_command(args: argparse.Namespace) -> int:
     from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415
         LawSetting,
         evaluate_before_after,
+        holdout_regressions,
         write_report,
     )
 
@@ -219,21 +225,26 @@ def tune_command(args: argparse.Namespace) -> int:
         f'tuned {args.law}: cost {result.cost_nominal:.4f} -> {result.cost_best:.4f} in '
         f'{result.runs} runs, {result.wall_time_s:.1f} s; wrote {args.output}'
     )
+    before = LawSetting(system=system if args.law == 'hrbr_fuzzy' else None)
+    after = LawSetting(
+        system=result.system,
+        far_point_k=result.far_point_k,
+        lookahead_distance=result.lookahead_distance,
+    )
+    # The hold-out check always runs on the kinematic preset (batched: a second or so); the
+    # report adds the training courses and the dynamic preset.
+    rows = evaluate_before_after(
+        args.law,
+        before,
+        after,
+        ([(c, 'training') for c in courses] if args.report is not None else [])
+        + [(c, 'hold-out') for c in holdout],
+        kinematic=kinematic,
+        dynamic=None if args.no_dynamic_report or args.report is None else dynamic,
+    )
+    for line in holdout_regressions(rows):
+        print(f'warning: {args.output}: {line}', file=sys.stderr)
     if args.report is not None:
-        before = LawSetting(system=system if args.law == 'hrbr_fuzzy' else None)
-        after = LawSetting(
-            system=result.system,
-            far_point_k=result.far_point_k,
-            lookahead_distance=result.lookahead_distance,
-        )
-        rows = evaluate_before_after(
-            args.law,
-            before,
-            after,
-            [(c, 'training') for c in courses] + [(c, 'hold-out') for c in holdout],
-            kinematic=kinematic,
-            dynamic=None if args.no_dynamic_report else dynamic,
-        )
         write_report(
             args.report,
             law=args.law,

@@ -28,7 +28,13 @@ if TYPE_CHECKING:
     from sim_jackal.dynamic.params import JackalParams
     from sim_jackal.kinematic import KinematicParams
 
-__all__ = ['ComparisonRow', 'evaluate_before_after', 'format_table', 'write_report']
+__all__ = [
+    'ComparisonRow',
+    'evaluate_before_after',
+    'format_table',
+    'holdout_regressions',
+    'write_report',
+]
 
 
 @dataclass(frozen=True)
@@ -145,6 +151,32 @@ def evaluate_before_after(
     return rows
 
 
+def holdout_regressions(rows: Sequence[ComparisonRow]) -> list[str]:
+    """Say, one line per model, on which hold-out courses tuning made the RMSE worse.
+
+    A tuned controller that is worse than the default away from its training courses is
+    over-fitted (issue 17 §6: two straight-line courses gave +43 % kinematic, +98 % dynamic).
+
+    Returns:
+        ``tuned ... is worse than the default on hold-out courses (kinematic preset):
+        course2_c RMSE +43.1 %, ...; hold-out mean +12.0 %`` per model; empty when no hold-out
+        course is worse.
+    """
+    lines = []
+    for model in ('kinematic', 'dynamic'):
+        group = [r for r in rows if r.model == model and r.role == 'hold-out']
+        worse = [r for r in group if r.rmse_after_m > r.rmse_before_m]
+        if not worse:
+            continue
+        mean = float(np.mean([r.rmse_change_percent for r in group]))
+        courses = ', '.join(f'{r.course} RMSE {r.rmse_change_percent:+.1f} %' for r in worse)
+        lines.append(
+            f'the tuned controller is worse than the default on {len(worse)} of {len(group)} '
+            f'hold-out courses ({model} preset): {courses}; hold-out mean {mean:+.1f} %'
+        )
+    return lines
+
+
 def format_table(rows: Sequence[ComparisonRow]) -> str:
     """Return the before/after table as Markdown, with a mean row per (model, role)."""
     lines = [
@@ -243,6 +275,7 @@ def write_report(
     directory.mkdir(parents=True, exist_ok=True)
     _plot_convergence(result, directory / 'convergence.png')
     figures = ['convergence.png']
+    warnings = holdout_regressions(rows)
     if before is not None and result.system is not None:
         plot_membership(before, result.system, directory / 'membership.png')
         figures.append('membership.png')
@@ -262,6 +295,7 @@ def write_report(
         f'({len(result.history)} CMA-ES generations); {tuned}',
         *(f'- {key}: {value}' for key, value in settings.items()),
         '',
+        *(f'**Warning**: {line}.\n' for line in warnings),
         format_table(rows),
         '',
         *(f'![{name}]({name})' for name in figures),
@@ -281,6 +315,7 @@ def write_report(
         'lookahead_distance': result.lookahead_distance,
         'history': [asdict(g) for g in result.history],
         'rows': [asdict(r) | {'rmse_change_percent': r.rmse_change_percent} for r in rows],
+        'warnings': warnings,
     }
     (directory / 'report.json').write_text(
         json.dumps(payload, indent=2, sort_keys=True), encoding='utf-8'
