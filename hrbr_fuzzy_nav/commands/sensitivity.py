@@ -31,7 +31,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='law')
     parser.add_argument('--courses', nargs='+', required=True, help='courses (or random:SEED)')
-    parser.add_argument('--samples', type=int, default=64, help='Sobol N or Morris trajectories')
+    parser.add_argument(
+        '--samples',
+        type=int,
+        default=64,
+        help='Sobol base samples N (a power of two) or Morris trajectories (default 64)',
+    )
     parser.add_argument('--method', choices=('sobol', 'morris'), default='sobol')
     parser.add_argument('--vehicle-config', type=Path, default=None, help='kinematic preset YAML')
     parser.add_argument('--fis', type=Path, default=None, help='.fis (default: the shipped one)')
@@ -43,6 +48,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 def sensitivity_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sensitivity``."""
     check_output_dir(args.out, '-o')
+    if args.method == 'sobol' and not (
+        args.samples >= 2 and args.samples & (args.samples - 1) == 0
+    ):
+        # SALib's Sobol' sequence loses its balance otherwise (and says so in a UserWarning).
+        msg = (
+            f'--samples: must be a power of two >= 2 with --method sobol (the base samples of '
+            f"the Sobol' sequence, e.g. 32, 64, 128), got {args.samples}"
+        )
+        raise InputError(msg)
     if args.samples < 2:
         msg = f'--samples: must be >= 2, got {args.samples}'
         raise InputError(msg)
@@ -54,6 +68,7 @@ def sensitivity_command(args: argparse.Namespace) -> int:
     from hrbr_fuzzy_nav.tuning.sensitivity import (  # noqa: PLC0415
         format_sensitivity,
         run_sensitivity,
+        wide_intervals,
         write_sensitivity,
     )
 
@@ -71,5 +86,11 @@ def sensitivity_command(args: argparse.Namespace) -> int:
     )
     write_sensitivity(result, args.out, command=shlex.join(['hrbr-nav', *sys.argv[1:]]))
     print(format_sensitivity(result, top=8))
+    for line in wide_intervals(result, top=8):
+        print(
+            f'warning: --samples {args.samples}: {line}: the ranking is not resolved; '
+            'give more --samples',
+            file=sys.stderr,
+        )
     print(f'{result.runs} runs; wrote {args.out / "sensitivity.md"}')
     return 0

@@ -7,6 +7,7 @@ See :mod:`hrbr_fuzzy_nav.tuning` (issue 11). Courses are shipped names, YAML pat
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 import shlex
 import sys
@@ -22,6 +23,15 @@ if TYPE_CHECKING:
     from sim_jackal.kinematic import KinematicParams
 
 __all__ = ['load_course_spec', 'load_presets', 'register']
+
+MIN_POPSIZE = 2
+"""The smallest CMA-ES population (cma refuses fewer: 'number of weights must be >= 2')."""
+
+MAX_POPSIZE = 10_000
+"""A population far beyond any useful one (cma's default for the 24 MF parameters is 13)."""
+
+MAX_DELAY_SPREAD_S = 1.0
+"""The plant variants' delay offset is below this [s] (the Jackal's delay is 0.075 s)."""
 
 DEFAULT_HOLDOUT = ('course2_c', 'course3_b', 'random:1', 'random:2', 'random:3')
 """Hold-out courses of the report: the paper's evaluation courses and random smooth ones."""
@@ -142,9 +152,22 @@ def _check(args: argparse.Namespace) -> None:
     check_output_file(args.output, '-o', make_parents=True)
     if args.report is not None:
         check_output_dir(args.report, '--report')
-    if args.budget < 1:
-        msg = f'--budget: must be >= 1, got {args.budget}'
+    # --budget is checked against the real lower bound (one generation) once the problem is
+    # known: minimum_budget().
+    if args.popsize is not None and not MIN_POPSIZE <= args.popsize <= MAX_POPSIZE:
+        msg = (
+            f'--popsize: must be an integer in [{MIN_POPSIZE}, {MAX_POPSIZE}] (CMA-ES needs '
+            f'at least {MIN_POPSIZE} candidates per generation; default 4 + 3 ln(d)), got '
+            f'{args.popsize}'
+        )
         raise InputError(msg)
+    for option, value, high, unit in (
+        ('--delay-spread', args.delay_spread, MAX_DELAY_SPREAD_S, ' s'),
+        ('--speed-spread', args.speed_spread, 1.0, ''),
+    ):
+        if not (math.isfinite(value) and 0.0 <= value < high):
+            msg = f'{option}: must be a finite number in [0, {high:g}){unit}, got {value!r}'
+            raise InputError(msg)
     if args.seed < 0:
         msg = f'--seed: must be >= 0, got {args.seed}'
         raise InputError(msg)
@@ -165,7 +188,12 @@ def tune_command(args: argparse.Namespace) -> int:
         write_fis,
     )
     from hrbr_fuzzy_nav.errors import ParamError  # noqa: PLC0415
-    from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, tune  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.cmaes import (  # noqa: PLC0415
+        TuneProblem,
+        budget_message,
+        minimum_budget,
+        tune,
+    )
     from hrbr_fuzzy_nav.tuning.objective import plant_variants  # noqa: PLC0415
     from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415
         LawSetting,
@@ -195,6 +223,9 @@ def tune_command(args: argparse.Namespace) -> int:
             popsize=args.popsize,
             sigma0=args.sigma0,
         )
+        lowest = minimum_budget(problem)
+        if args.budget < lowest:
+            raise InputError(budget_message(problem, lowest))
         context = dask_executor(args.dask) if args.dask is not None else nullcontext(None)
         with context as executor:
             result = tune(

@@ -37,13 +37,22 @@ from hrbr_fuzzy_nav.tuning.vector import FisVector, LookaheadVector
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
+    import cma
+
     from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.dynamic.params import JackalParams
     from sim_jackal.kinematic import KinematicParams
 
-__all__ = ['Generation', 'TuneProblem', 'TuneResult', 'tune']
+__all__ = [
+    'Generation',
+    'TuneProblem',
+    'TuneResult',
+    'budget_message',
+    'minimum_budget',
+    'tune',
+]
 
 
 @dataclass(frozen=True)
@@ -220,6 +229,47 @@ class _Evaluator:
         return result
 
 
+def _strategy(problem: TuneProblem, x0: FloatArray) -> cma.CMAEvolutionStrategy:
+    """The seeded CMA-ES of ``problem``, started at ``x0``."""
+    import cma  # noqa: PLC0415 - heavy import
+
+    options: dict[str, object] = {
+        'bounds': [-1.0, 1.0],
+        'seed': problem.seed + 1,
+        'verbose': -9,
+        'CMA_diagonal': False,
+    }
+    if problem.popsize is not None:
+        options['popsize'] = problem.popsize
+    return cma.CMAEvolutionStrategy(x0.tolist(), problem.sigma0, options)
+
+
+def minimum_budget(problem: TuneProblem) -> int:
+    """The smallest budget that runs one generation: the reference runs and one population.
+
+    Both cost ``len(courses) × len(variants)`` runs per candidate; the population is
+    ``popsize`` (cma's default 4 + 3 ln(d) if None).
+
+    Raises:
+        ParamError: a bad law or model (:func:`tune`).
+    """
+    evaluator = _Evaluator(problem, None)
+    per_candidate = len(problem.courses) * len(evaluator.plants)
+    popsize = int(_strategy(problem, evaluator.space.nominal()).popsize)
+    return per_candidate * (1 + popsize)
+
+
+def budget_message(problem: TuneProblem, lowest: int) -> str:
+    """Say why ``problem.budget`` is below ``lowest`` (:func:`minimum_budget`), as the CLI does."""
+    popsize = lowest // max(1, len(problem.courses) * len(problem.variants)) - 1
+    return (
+        f'--budget: must be >= {lowest} closed-loop runs for these options (the default '
+        f"controller's reference runs and one CMA-ES generation of {popsize} candidates, each "
+        f'driven on {len(problem.courses)} course(s) x {len(problem.variants)} plant '
+        f'variant(s)), got {problem.budget}'
+    )
+
+
 def tune(
     problem: TuneProblem,
     *,
@@ -237,8 +287,6 @@ def tune(
     Raises:
         ParamError: a bad law, model, budget or seed, or a budget too small for one generation.
     """
-    import cma  # noqa: PLC0415 - heavy import
-
     if problem.seed < 0:
         msg = f'seed must be >= 0, got {problem.seed!r}'
         raise ParamError(msg)
@@ -249,24 +297,13 @@ def tune(
     evaluator = _Evaluator(problem, executor)
     space = evaluator.space
     x0 = space.nominal()
+    lowest = minimum_budget(problem)
+    if problem.budget < lowest:
+        raise ParamError(budget_message(problem, lowest))
     evaluator.reference = evaluator.metrics([evaluator.candidate(x0)])
-    options = {
-        'bounds': [-1.0, 1.0],
-        'seed': problem.seed + 1,
-        'verbose': -9,
-        'CMA_diagonal': False,
-    }
-    if problem.popsize is not None:
-        options['popsize'] = problem.popsize
-    es = cma.CMAEvolutionStrategy(x0.tolist(), problem.sigma0, options)
+    es = _strategy(problem, x0)
     per_candidate = len(problem.courses) * len(evaluator.plants)
     runs_per_generation = es.popsize * per_candidate
-    if evaluator.runs + runs_per_generation > problem.budget:
-        msg = (
-            f'--budget {problem.budget}: too small for one generation '
-            f'({evaluator.runs} reference runs + {runs_per_generation} per generation)'
-        )
-        raise ParamError(msg)
     # The nominal vector's cost, from the reference runs themselves (J of x = 0).
     reference_costs = np.zeros(1)
     for reference in evaluator.reference:

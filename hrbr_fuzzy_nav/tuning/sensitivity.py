@@ -30,7 +30,13 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.types import FloatArray
     from sim_jackal.kinematic import KinematicParams
 
-__all__ = ['PLANT_FACTORS', 'SensitivityResult', 'run_sensitivity', 'write_sensitivity']
+__all__ = [
+    'PLANT_FACTORS',
+    'SensitivityResult',
+    'run_sensitivity',
+    'wide_intervals',
+    'write_sensitivity',
+]
 
 PLANT_FACTORS: tuple[tuple[str, float, float], ...] = (
     ('plant.delay_offset_s', -0.03, 0.03),
@@ -180,6 +186,34 @@ def _ranking(result: SensitivityResult, output: str) -> tuple[str, str, list[int
     values = result.indices[output][key]
     order = sorted(range(len(values)), key=lambda i: -values[i])
     return key, conf, order
+
+
+def wide_intervals(result: SensitivityResult, *, top: int = 12) -> list[str]:
+    """Say, one line per output, which of the ``top`` factors have a CI wider than the index.
+
+    Such an index is not resolved from zero: with too few samples (issue 17 §6: ``--samples
+    8``) the ranking printed is noise.
+
+    Returns:
+        ``rmse: 8 of the 8 factors shown have a 95 % CI wider than the index (e.g.
+        distance_line.gap2 ST 0.194 ± 0.278)`` per output; empty when none has.
+    """
+    lines = []
+    for output in OUTPUTS:
+        key, conf, order = _ranking(result, output)
+        data = result.indices[output]
+        pairs = [(key, conf), ('S1', 'S1_conf')] if result.method == 'sobol' else [(key, conf)]
+        shown = order[:top]
+        wide = [(i, k, c) for i in shown for k, c in pairs if data[c][i] > abs(data[k][i])]
+        factors = list(dict.fromkeys(i for i, _, _ in wide))
+        if not factors:
+            continue
+        i, k, c = wide[0]
+        lines.append(
+            f'{output}: {len(factors)} of the {len(shown)} factors shown have a 95 % CI wider '
+            f'than the index (e.g. {result.names[i]} {k} {data[k][i]:.3f} ± {data[c][i]:.3f})'
+        )
+    return lines
 
 
 def format_sensitivity(result: SensitivityResult, *, top: int = 12) -> str:

@@ -56,4 +56,4 @@ def test_sobol_indices_for_pure_pursuit_with_confidence_intervals(tmp_path: Path
 def test_bad_samples_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code = main(['sensitivity', '--courses', 'step_3m', '--samples', '1', '-o', str(tmp_path)])
     assert code == 2
-    assert 'error: --samples: must be >= 2' in capsys.readouterr().err
+    assert 'error: --samples: must be a power of two >= 2' in capsys.readouterr().err

@@ -107,8 +107,8 @@ def test_the_tune_command_writes_a_fis_that_fis_eval_loads(
     [
         (['--law', 'hrbr_fuzzy', '-o', 'x.yaml'], '-o: hrbr_fuzzy writes a .fis file'),
         (['--law', 'pure_pursuit', '-o', 'x.fis'], '-o: pure_pursuit writes a .yaml file'),
-        (['-o', 'x.fis', '--budget', '0'], '--budget: must be >= 1'),
-        (['-o', 'x.fis', '--budget', '5'], 'too small for one generation'),
+        (['-o', 'x.fis', '--budget', '0'], '--budget: must be >= 28 closed-loop runs'),
+        (['-o', 'x.fis', '--budget', '5'], '--budget: must be >= 28 closed-loop runs'),
         (['-o', 'x.fis', '--seed', '-1'], '--seed: must be >= 0'),
     ],
 )
