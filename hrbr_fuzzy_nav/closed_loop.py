@@ -194,6 +194,25 @@ def _anchor(
         )
 
 
+def _prepare_out_dir(out_dir: Path, *, replace: bool) -> Path:
+    """Create ``out_dir`` (refused if not empty, unless ``replace``); return its bag path.
+
+    Raises:
+        InputError: ``out_dir`` is not empty and ``replace`` is false.
+    """
+    if out_dir.exists() and any(out_dir.iterdir()) and not replace:
+        msg = (
+            f'{out_dir}: --out: output folder exists and is not empty (give --force to write '
+            'into it)'
+        )
+        raise InputError(msg)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    bag_path = out_dir / 'bag'
+    if bag_path.is_dir():
+        shutil.rmtree(bag_path)  # a previous run's bag: the recorder refuses an existing folder
+    return bag_path
+
+
 def run_closed_loop(
     *,
     course: str,
@@ -217,6 +236,7 @@ def run_closed_loop(
     log: IO[str] | None = None,
     course_frame: str = 'odom',
     start_pose: Pose2D | None = None,
+    replace: bool = False,
 ) -> ClosedLoopResult:
     """Run one course across three processes and return the evaluator's score.
 
@@ -247,6 +267,8 @@ def run_closed_loop(
             ``start_pose``).
         start_pose: where the simulated robot starts (``odom`` frame); None = the course's
             start pose.
+        replace: write into a non-empty ``out_dir``, replacing the bag and the logs of a
+            previous run there (``--force``).
 
     Raises:
         InputError: ``out_dir`` exists already and is not empty; the course cannot be loaded;
@@ -257,15 +279,11 @@ def run_closed_loop(
     from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
 
     speed = resolve_speed(speed_mps, course=load_course(course))
-    if out_dir.exists() and any(out_dir.iterdir()):
-        msg = f'{out_dir}: output folder exists and is not empty'
-        raise InputError(msg)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    bag_path = _prepare_out_dir(out_dir, replace=replace)
     # A domain no other run on this machine holds, until the nodes are stopped.
     reservation = reserve_domain_id() if domain_id is None else DomainReservation.given(domain_id)
     domain = reservation.domain_id
     env = ros_environment(domain)
-    bag_path = out_dir / 'bag'
     extra = extra_parameters or {}
     parameters: dict[str, dict[str, object]] = {
         'jackal_sim': {

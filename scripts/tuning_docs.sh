@@ -28,15 +28,15 @@ mkdir -p "$OUT"
 # shellcheck disable=SC2086
 "$NAV" tune --courses $TRAIN --law hrbr_fuzzy --budget "$BUDGET" --seed "$SEED" \
   --vehicle-config "$KINEMATIC" --dynamic-config "$DYNAMIC" \
-  -o config/fuzzy/hrbr_tuned.fis --overwrite --report "$OUT/hrbr_fuzzy"
+  -o config/fuzzy/hrbr_tuned.fis --force --report "$OUT/hrbr_fuzzy"
 # shellcheck disable=SC2086
 "$NAV" tune --courses $TRAIN --law pure_pursuit --budget "$BUDGET" --seed "$SEED" --popsize 8 \
   --vehicle-config "$KINEMATIC" --dynamic-config "$DYNAMIC" \
-  -o config/pure_pursuit_tuned.yaml --overwrite --report "$OUT/pure_pursuit"
+  -o config/pure_pursuit_tuned.yaml --force --report "$OUT/pure_pursuit"
 # shellcheck disable=SC2086
 "$NAV" sensitivity --law hrbr_fuzzy --courses $SENS_COURSES --samples "${SAMPLES:-32}" \
-  --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_hrbr_fuzzy"
+  --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_hrbr_fuzzy" --force
 # shellcheck disable=SC2086
 "$NAV" sensitivity --law pure_pursuit --courses $SENS_COURSES --samples "${SAMPLES:-32}" \
-  --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_pure_pursuit"
+  --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_pure_pursuit" --force
 "$PY" -m hrbr_fuzzy_nav.tuning.docs "$OUT" -o docs/tuning.md

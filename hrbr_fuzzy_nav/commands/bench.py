@@ -539,7 +539,7 @@ def bench_command(args: argparse.Namespace) -> int:
     if unknown:
         msg = f'--only: unknown bench script(s) {", ".join(unknown)} (known: {", ".join(known)})'
         raise InputError(msg)
-    check_output_file(args.out, '--out', make_parents=True)
+    check_output_file(args.out, '--out')
     machine = machine_info()
     results: dict[str, dict[str, object]] = {}
     for name, full, quick in PLAN:

@@ -10,7 +10,11 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.commands.outputs import (
+    add_force_argument,
+    check_output_dir,
+    check_output_file,
+)
 from hrbr_fuzzy_nav.commands.run import (
     DEFAULT_COURSE,
     add_anchoring_arguments,
@@ -99,6 +103,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=None,
         help='new folder for the bag and logs (default runs/<course>_<law>_<t>)',
     )
+    add_force_argument(parser, 'the bag and logs of a non-empty --out folder')
     parser.add_argument(
         '--domain-id',
         type=int,
@@ -162,7 +167,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         msg = f'--domain-id: must be in [0, {MAX_DOMAIN_ID}], got {args.domain_id}'
         raise InputError(msg)
     if args.out is not None:
-        check_output_dir(args.out, '--out')
+        check_output_dir(args.out, '--out', result=True, force=args.force)
     start_pose_argument(args)
     if args.fis is not None:
         from hrbr_fuzzy_nav.control.fuzzy import read_fis  # noqa: PLC0415
@@ -180,7 +185,7 @@ def closed_loop_command(args: argparse.Namespace) -> int:
 
     check_arguments(args)
     if args.plot is not None:
-        check_output_file(args.plot, '--plot', make_parents=True)
+        check_output_file(args.plot, '--plot')
     laws: list[str] = list(dict.fromkeys(args.law))
     out = args.out
     if out is None:
@@ -202,6 +207,7 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             timeout_s=args.timeout,
             plot=args.plot is not None,
             log=None if args.json else sys.stderr,
+            replace=args.force,
             course_frame=args.course_frame,
             start_pose=start_pose_argument(args),
             extra_parameters={

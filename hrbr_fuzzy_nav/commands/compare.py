@@ -15,7 +15,11 @@ import os
 from pathlib import Path
 import sys
 
-from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.commands.outputs import (
+    add_force_argument,
+    check_output_dir,
+    check_output_file,
+)
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
@@ -58,7 +62,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=None,
         help='vehicle model (default dynamic; kinematic with --quick)',
     )
-    parser.add_argument('--out', type=Path, default=Path('results'), help='output folder')
+    parser.add_argument(
+        '--out', type=Path, default=Path('results'), help='output folder (default results)'
+    )
+    add_force_argument(parser, 'write into a non-empty --out folder')
     parser.add_argument(
         '--rate',
         type=float,
@@ -130,9 +137,9 @@ def compare_command(args: argparse.Namespace) -> int:
         raise InputError(msg)
     if args.fis is not None:
         _check_fis(args.fis)
-    check_output_dir(args.out, '--out')
+    check_output_dir(args.out, '--out', result=True, force=args.force)
     if args.docs is not None:
-        check_output_file(args.docs, '--docs', make_parents=True)
+        check_output_file(args.docs, '--docs')
     model = args.model or ('kinematic' if args.quick else 'dynamic')
     settings = CompareSettings(
         courses=tuple(str(c) for c in args.courses),

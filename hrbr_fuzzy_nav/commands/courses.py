@@ -83,7 +83,7 @@ def course_show_command(args: argparse.Namespace) -> int:
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415 - lazy import
 
     if args.plot is not None:
-        check_output_file(args.plot, '--plot', make_parents=True)
+        check_output_file(args.plot, '--plot')
     course = load_course(args.course)
     print(format_course(course))
     if args.plot is not None:

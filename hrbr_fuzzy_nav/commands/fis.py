@@ -8,7 +8,7 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.commands.outputs import check_output_file
+from hrbr_fuzzy_nav.commands.outputs import add_force_argument, check_output_file, make_parents
 from hrbr_fuzzy_nav.errors import FisError
 
 if TYPE_CHECKING:
@@ -35,7 +35,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     build.add_argument('hierarchy', type=Path, metavar='HIERARCHY.yaml')
     build.add_argument('-o', '--output', type=Path, required=True, metavar='OUT.fis')
-    build.add_argument('--force', action='store_true', help='overwrite an existing OUT.fis')
+    add_force_argument(build, 'an existing OUT.fis')
     build.set_defaults(handler=build_command)
     evaluate = actions.add_parser(
         'eval',
@@ -71,12 +71,10 @@ def build_command(args: argparse.Namespace) -> int:
     )
 
     output: Path = args.output
-    if output.exists() and not args.force:
-        msg = f'{output}: file exists (use --force to overwrite it)'
-        raise FisError(msg)
-    check_output_file(output, '--output')
+    # A .fis is a controller (maybe a tuned one): a result, kept unless --force.
+    check_output_file(output, '-o', result=True, force=args.force)
     system = build_system(load_hierarchy(args.hierarchy))
-    write_fis(system, output, overwrite=args.force)
+    write_fis(system, make_parents(output), overwrite=args.force)
     print(
         f'wrote {output}: {len(system.rules)} rules against {full_grid_rule_count(system)} '
         f'for the full grid ({rule_reduction_percent(system):.1f} % fewer)'

@@ -9,7 +9,7 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.commands.outputs import check_output_file
+from hrbr_fuzzy_nav.commands.outputs import check_output_file, make_parents
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES, LAW_PARAM_SCHEMA
 
@@ -295,7 +295,7 @@ def run_command(args: argparse.Namespace) -> int:
 
     check_run_options(args)
     if args.plot is not None:
-        check_output_file(args.plot, '--plot', make_parents=True)
+        check_output_file(args.plot, '--plot')
     if args.trace is not None:
         check_output_file(args.trace, '--trace')
     start = start_pose_argument(args)
@@ -318,7 +318,7 @@ def run_command(args: argparse.Namespace) -> int:
     if args.trace is not None:
         from hrbr_fuzzy_nav.runner import write_trace_csv  # noqa: PLC0415
 
-        write_trace_csv(result, args.trace)
+        write_trace_csv(result, make_parents(args.trace))
     if args.plot is not None:
         from hrbr_fuzzy_nav.experiment import placed_course, plot_results  # noqa: PLC0415
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.commands.outputs import check_output_file
+from hrbr_fuzzy_nav.commands.outputs import check_output_file, make_parents
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
@@ -161,7 +161,7 @@ def score_command(args: argparse.Namespace) -> int:
         msg = f'--far-point-k: must be a finite number in [0, 1], got {args.far_point_k!r}'
         raise InputError(msg)
     if args.plot is not None:
-        check_output_file(args.plot, '--plot', make_parents=True)
+        check_output_file(args.plot, '--plot')
     course = load_course(args.course)
     speed_mps = resolve_speed(args.speed, course=course)
     score, bag = score_bag(
@@ -193,7 +193,7 @@ def score_command(args: argparse.Namespace) -> int:
         plot_runs(
             course,
             [plot_run(bag, label=f'{bag.law or bag.path.name} (RMSE {score.rmse_m:.3f} m)')],
-            args.plot,
+            make_parents(args.plot),
             title=f'{course.name}: {law} (bag {bag.path})',
         )
     if args.json:

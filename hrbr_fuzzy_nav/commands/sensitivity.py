@@ -10,7 +10,7 @@ from pathlib import Path
 import shlex
 import sys
 
-from hrbr_fuzzy_nav.commands.outputs import check_output_dir
+from hrbr_fuzzy_nav.commands.outputs import add_force_argument, check_output_dir
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
@@ -42,12 +42,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument('--fis', type=Path, default=None, help='.fis (default: the shipped one)')
     parser.add_argument('--seed', type=int, default=0, help='seed (>= 0)')
     parser.add_argument('-o', '--out', type=Path, required=True, help='output folder')
+    add_force_argument(parser, 'write into a non-empty -o folder')
     parser.set_defaults(handler=sensitivity_command)
 
 
 def sensitivity_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sensitivity``."""
-    check_output_dir(args.out, '-o')
+    check_output_dir(args.out, '-o', result=True, force=args.force)
     if args.method == 'sobol' and not (
         args.samples >= 2 and args.samples & (args.samples - 1) == 0
     ):

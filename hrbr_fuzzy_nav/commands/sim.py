@@ -73,7 +73,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=DEFAULT_OUTPUT,
         help=f'kinematic config file to write (default {DEFAULT_OUTPUT})',
     )
-    calibrate.add_argument('--force', action='store_true', help='overwrite the output file')
+    from hrbr_fuzzy_nav.commands.outputs import add_force_argument  # noqa: PLC0415
+
+    add_force_argument(calibrate, 'an existing -o preset')
     calibrate.add_argument(
         '--quick',
         action='store_true',
@@ -180,12 +182,7 @@ def calibrate_command(args: argparse.Namespace) -> int:
         msg = '--model: --model, --max-evaluations and --no-global apply to --from-runs'
         raise InputError(msg)
     output: Path = args.output
-    if output.exists() and not args.force:
-        msg = f'{output}: exists already; give --force to overwrite it'
-        raise InputError(msg)
-    if not output.parent.is_dir():
-        msg = f'{output}: directory {output.parent} does not exist (choose another -o)'
-        raise InputError(msg)
+    _check_output(output, force=args.force)
     initial = KinematicParams()
     if args.initial is not None:
         from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
@@ -222,23 +219,20 @@ def calibrate_command(args: argparse.Namespace) -> int:
 
 
 def _check_output(output: Path, *, force: bool) -> None:
-    if output.exists() and not force:
-        msg = f'{output}: exists already; give --force to overwrite it'
-        raise InputError(msg)
-    if output.is_dir():
-        msg = f'{output}: -o: is a directory, not a file'
-        raise InputError(msg)
-    if not output.parent.is_dir():
-        msg = f'{output}: directory {output.parent} does not exist (choose another -o)'
-        raise InputError(msg)
+    """A preset is a result: kept unless --force (:mod:`hrbr_fuzzy_nav.commands.outputs`)."""
+    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
+
+    check_output_file(output, '-o', result=True, force=force)
 
 
 def _write(output: Path, text: str, *, force: bool) -> None:
+    from hrbr_fuzzy_nav.commands.outputs import make_parents  # noqa: PLC0415
+
     try:
-        with output.open('w' if force else 'x', encoding='utf-8') as stream:
+        with make_parents(output).open('w' if force else 'x', encoding='utf-8') as stream:
             stream.write(text)
     except FileExistsError:
-        msg = f'{output}: exists already; give --force to overwrite it'
+        msg = f'{output}: -o: exists already (give --force to replace it)'
         raise InputError(msg) from None
     except OSError as err:
         msg = f'{output}: cannot write: {err}'
@@ -358,7 +352,7 @@ def _load_params(model: str, path: Path) -> VehicleParams:
 
 def validate_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim validate``."""
-    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
+    from hrbr_fuzzy_nav.commands.outputs import check_output_file, make_parents  # noqa: PLC0415
     from sim_jackal.calibration.runs import load_runs  # noqa: PLC0415 - lazy import
     from sim_jackal.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
     from sim_jackal.vehicles import default_config_path  # noqa: PLC0415
@@ -381,7 +375,7 @@ def validate_command(args: argparse.Namespace) -> int:
     if args.plot is not None:
         from sim_jackal.calibration.figures import plot_comparisons  # noqa: PLC0415
 
-        plot_comparisons(comparisons, args.plot, title=f'{label} vs the real runs')
+        plot_comparisons(comparisons, make_parents(args.plot), title=f'{label} vs the real runs')
         if not args.json:
             print(f'wrote {args.plot}')
     return 0

@@ -125,7 +125,10 @@ def _paper_rows(runs: tuple[RealRun, ...]) -> list[dict[str, float | str | bool]
 
 def report_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim report``."""
-    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
+    from hrbr_fuzzy_nav.commands.outputs import (  # noqa: PLC0415
+        check_output_file,
+        make_parents,
+    )
     from sim_jackal.calibration.figures import plot_comparisons  # noqa: PLC0415
     from sim_jackal.calibration.fit import leave_one_out  # noqa: PLC0415
     from sim_jackal.calibration.runs import load_runs  # noqa: PLC0415
@@ -135,7 +138,7 @@ def report_command(args: argparse.Namespace) -> int:
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     check_output_file(args.docs, '--docs')
-    check_output_file(args.figure, '--figure', make_parents=True)
+    check_output_file(args.figure, '--figure')
     kin_record = _calibration(args.kinematic_preset)
     dyn_record = _calibration(args.dynamic_preset)
     runs = load_runs(args.runs)
@@ -180,7 +183,7 @@ def report_command(args: argparse.Namespace) -> int:
         loo=loo,
         comparisons=comparisons,
     )
-    args.docs.write_text(text, encoding='utf-8')
+    make_parents(args.docs).write_text(text, encoding='utf-8')
     print(comparison_table(rows, markdown=False))
     print(f'wrote {args.docs} and {args.figure}')
     return 0

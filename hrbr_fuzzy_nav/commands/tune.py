@@ -13,7 +13,11 @@ import shlex
 import sys
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.commands.outputs import (
+    add_force_argument,
+    check_output_dir,
+    check_output_file,
+)
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.params import LAW_NAMES
 
@@ -136,7 +140,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         '--no-dynamic-report', action='store_true', help='skip the dynamic rows of the report'
     )
-    parser.add_argument('--overwrite', action='store_true', help='replace an existing OUT file')
+    add_force_argument(
+        parser, 'an existing OUT file, a non-empty --report folder', overwrite_alias=True
+    )
     parser.set_defaults(handler=tune_command)
 
 
@@ -146,12 +152,9 @@ def _check(args: argparse.Namespace) -> None:
     if suffix != wanted:
         msg = f'{args.output}: -o: {args.law} writes a {wanted} file, got {suffix or "no suffix"}'
         raise InputError(msg)
-    if args.output.exists() and not args.overwrite:
-        msg = f'{args.output}: -o: exists (use --overwrite to replace it)'
-        raise InputError(msg)
-    check_output_file(args.output, '-o', make_parents=True)
+    check_output_file(args.output, '-o', result=True, force=args.force)
     if args.report is not None:
-        check_output_dir(args.report, '--report')
+        check_output_dir(args.report, '--report', result=True, force=args.force)
     # --budget is checked against the real lower bound (one generation) once the problem is
     # known: minimum_budget().
     if args.popsize is not None and not MIN_POPSIZE <= args.popsize <= MAX_POPSIZE:

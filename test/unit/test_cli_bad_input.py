@@ -134,10 +134,9 @@ CASES: tuple[Case, ...] = (
     case('random-bytes hierarchy', 'fis build random.yaml -o new.fis', 'random.yaml'),
     case('hierarchy a list', 'fis build list.yaml -o new.fis', 'list.yaml'),
     case('hierarchy wrong types', 'fis build hier_bad.yaml -o new.fis', 'hier_bad.yaml'),
-    case('output exists', 'fis build {hier} -o existing.fis', 'existing.fis: file exists'),
+    case('output exists', 'fis build {hier} -o existing.fis', 'existing.fis: -o: exists already'),
     case('--force, bad input', 'fis build random.yaml -o existing.fis --force', 'random.yaml'),
     case('output is a folder', 'fis build {hier} -o adir --force', 'adir'),
-    case('output folder missing', 'fis build {hier} -o nodir/x.fis', 'nodir/x.fis'),
     case('missing .fis', 'fis eval missing.fis csv_width.csv', 'missing.fis: cannot read'),
     case('.fis is a folder', 'fis eval adir csv_width.csv', 'adir: cannot read'),
     case('empty .fis', 'fis eval empty.fis csv_width.csv', 'empty.fis: file: empty'),
@@ -240,7 +239,6 @@ CASES: tuple[Case, ...] = (
     ),
     case('--trace is a folder', 'run --course ok.yaml --trace adir', 'adir: --trace'),
     case('--trace under a file', 'run --course ok.yaml --trace afile/t.csv', 'afile/t.csv'),
-    case('--trace folder missing', 'run --course ok.yaml --trace nodir/t.csv', 'nodir/t.csv'),
     case('--plot is a folder', 'run --course ok.yaml --plot adir', 'adir: --plot'),
     case(
         'bad input, outputs given',
@@ -267,7 +265,7 @@ CASES: tuple[Case, ...] = (
     case('--domain-id -3', 'closed-loop --domain-id -3 --out cl', '--domain-id'),
     case('--domain-id 999', 'closed-loop --domain-id 999 --out cl', '--domain-id'),
     case('--domain-id text', 'closed-loop --domain-id x', '--domain-id', usage=True),
-    case('--out not empty', 'closed-loop --out notempty', 'notempty: output folder exists'),
+    case('--out not empty', 'closed-loop --out notempty', 'notempty: --out: output folder exists'),
     case('--out is a file', 'closed-loop --out existing.yaml', 'existing.yaml: --out'),
     # ------------------------------------------------------------------ score
     case('missing course option', 'score adir', '--course', usage=True),
@@ -297,8 +295,7 @@ CASES: tuple[Case, ...] = (
     case('--plot is a folder', 'score cmd_only --course ok.yaml --plot adir', 'adir: --plot'),
     # ------------------------------------------------------------------ sim calibrate
     case('unknown sim command', 'sim bogus', 'SIM_COMMAND', usage=True),
-    case('output exists', 'sim calibrate -o existing.yaml', 'existing.yaml: exists'),
-    case('output folder missing', 'sim calibrate -o nodir/k.yaml', 'nodir/k.yaml'),
+    case('output exists', 'sim calibrate -o existing.yaml', 'existing.yaml: -o: exists already'),
     case('output is a folder', 'sim calibrate -o adir --force', 'adir'),
     case('missing bag', 'sim calibrate -o k.yaml --from-bag missing.mcap', 'missing.mcap'),
     case('random-bytes bag', 'sim calibrate -o k.yaml --from-bag random.mcap', 'random.mcap'),

@@ -364,7 +364,7 @@ def test_cli_calibrate_from_bag_writes_config_and_refuses_overwrite(
     [
         (['--from-bag', 'missing_bag'], 'missing_bag'),
         (['--initial', 'missing.yaml'], 'missing.yaml'),
-        (['-o', 'no_such_dir/out.yaml'], 'does not exist'),
+        (['-o', '.'], '.: -o: is a directory, not a file'),  # a missing folder is created
         (['--from-bag', 'missing_bag', '--quick'], '--quick'),
     ],
 )
