@@ -13,7 +13,13 @@ from sim_jackal.errors import SimConfigError
 if TYPE_CHECKING:
     from sim_jackal.base import VehicleModel
 
-__all__ = ['MODEL_NAMES', 'default_config_path', 'make_vehicle']
+__all__ = [
+    'MODEL_NAMES',
+    'check_config_model',
+    'config_model',
+    'default_config_path',
+    'make_vehicle',
+]
 
 MODEL_NAMES: tuple[str, ...] = ('dynamic', 'kinematic')
 _CONFIG_FILES = {'dynamic': 'jackal.yaml', 'kinematic': 'kinematic.yaml'}
@@ -44,6 +50,65 @@ def _load_kinematic(path: Path) -> object:
     return data.get('kinematic', data)
 
 
+_SHARED_KEYS = frozenset(
+    {'delay_s', 'dt_s', 'cmd_max_linear_accel_mps2', 'cmd_max_angular_accel_radps2', 'calibration'}
+)
+"""Keys a kinematic and a dynamic config may both hold."""
+
+
+def config_model(path: Path) -> str | None:
+    """Say which model a vehicle config file is for, from its keys; None when it cannot say.
+
+    A kinematic config or preset has a top-level ``kinematic`` mapping (or only kinematic
+    keys); a dynamic one has :class:`~sim_jackal.dynamic.params.JackalParams` fields that the
+    kinematic model does not have. An unreadable file gives None (its loader says why).
+    """
+    from dataclasses import fields  # noqa: PLC0415
+
+    from sim_jackal.dynamic.params import JackalParams  # noqa: PLC0415
+    from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415
+
+    try:
+        data = yaml.safe_load(path.read_text(encoding='utf-8'))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return None
+    if not isinstance(data, dict):
+        return None
+    keys = {str(k) for k in data} - _SHARED_KEYS
+    if 'kinematic' in keys:
+        return 'kinematic'
+    dynamic = {f.name for f in fields(JackalParams)} - {f.name for f in fields(KinematicParams)}
+    kinematic = {f.name for f in fields(KinematicParams)} - {f.name for f in fields(JackalParams)}
+    if keys & dynamic and not keys & kinematic:
+        return 'dynamic'
+    if keys & kinematic and not keys & dynamic:
+        return 'kinematic'
+    return None
+
+
+def check_config_model(path: Path, model: str, *, advice: str | None = None) -> None:
+    """Refuse a config of the other model, saying which it is and what to use.
+
+    Args:
+        path: the config file.
+        model: the model it is given for.
+        advice: what to do instead; default: use ``--model`` of the other model.
+
+    Raises:
+        SimConfigError: ``path`` is a config of the other model (issue 17 §6: a dynamic preset
+            given with ``--model kinematic`` was refused as "unknown key 'calibration'").
+    """
+    found = config_model(path)
+    if found is not None and found != model:
+        example = default_config_path(model).name
+        advice = advice or f'use --model {found} with it, or a {model} config'
+        msg = (
+            f'{path}: model: a {found} vehicle config, given for the {model} model; {advice} '
+            f'(e.g. config/{example})'
+        )
+        raise SimConfigError(msg)
+
+
 def make_vehicle(
     name: str,
     *,
@@ -60,12 +125,14 @@ def make_vehicle(
         config_path: the config file; the shipped one if None.
 
     Raises:
-        SimConfigError: an unknown model or an invalid config (naming the file and field).
+        SimConfigError: an unknown model, a config of the other model
+            (:func:`check_config_model`) or an invalid config (naming the file and field).
     """
     if name not in MODEL_NAMES:
         msg = f'model must be one of {", ".join(MODEL_NAMES)}, got {name!r}'
         raise SimConfigError(msg)
     path = Path(config_path) if config_path is not None else default_config_path(name)
+    check_config_model(path, name)
     if name == 'kinematic':
         from sim_jackal.kinematic import KinematicJackal, KinematicParams  # noqa: PLC0415
 

@@ -20,6 +20,7 @@ from hrbr_fuzzy_nav.commands.run import (
     add_anchoring_arguments,
     add_geofence_argument,
     check_geofence_argument,
+    course_frame_argument,
     default_delays_text,
     start_pose_argument,
 )
@@ -184,6 +185,7 @@ def closed_loop_command(args: argparse.Namespace) -> int:
     from hrbr_fuzzy_nav.closed_loop import run_closed_loop  # noqa: PLC0415
 
     check_arguments(args)
+    args.course_frame = course_frame_argument(args)
     if args.plot is not None:
         check_output_file(args.plot, '--plot')
     laws: list[str] = list(dict.fromkeys(args.law))

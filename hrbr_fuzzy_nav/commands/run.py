@@ -24,6 +24,7 @@ __all__ = [
     'add_model_arguments',
     'check_geofence_argument',
     'check_run_options',
+    'course_frame_argument',
     'format_score_table',
     'register',
     'start_pose_argument',
@@ -172,7 +173,7 @@ def add_anchoring_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         '--course-frame',
         choices=('odom', 'start_pose'),
-        default='odom',
+        default=None,
         help='odom: the course as written (default); start_pose: placed so that its start '
         'pose is the robot pose at the start',
     )
@@ -184,6 +185,23 @@ def add_anchoring_arguments(parser: argparse.ArgumentParser) -> None:
         metavar=('X', 'Y', 'YAW'),
         help="where the simulated robot starts [m m rad] (default: the course's start pose)",
     )
+
+
+def course_frame_argument(args: argparse.Namespace) -> str:
+    """Return ``--course-frame`` (``odom`` when not given), warning when it is ambiguous.
+
+    ``--start-pose`` without ``--course-frame`` starts the robot off a course left as written
+    (issue 17 §6: it scored a 3 m max error without a word): said on stderr, the behaviour is
+    kept (a start off the course is a test of its own).
+    """
+    if args.course_frame is None and args.start_pose is not None:
+        print(
+            'warning: --start-pose: the course stays as written (--course-frame odom, the '
+            'default), so the robot starts off it; give --course-frame start_pose to place '
+            'the course at the start pose (or --course-frame odom to keep it and silence this)',
+            file=sys.stderr,
+        )
+    return 'odom' if args.course_frame is None else str(args.course_frame)
 
 
 def start_pose_argument(args: argparse.Namespace) -> Pose2D | None:
@@ -299,6 +317,7 @@ def run_command(args: argparse.Namespace) -> int:
     if args.trace is not None:
         check_output_file(args.trace, '--trace')
     start = start_pose_argument(args)
+    args.course_frame = course_frame_argument(args)
     geofence_m = check_geofence_argument(args)
     for option, value in (
         ('--speed-ramp-time', args.speed_ramp_time),

@@ -23,11 +23,13 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.evaluation.replay import BagData
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.metrics import Score
+    from hrbr_fuzzy_nav.types import Pose2D
 
 __all__ = [
     'COURSE_TOLERANCE_M',
     'course_mismatch',
     'format_bag_score',
+    'placement_mismatch',
     'register',
     'score_command',
 ]
@@ -143,6 +145,33 @@ def course_mismatch(bag: BagData, course: Course) -> str:
     )
 
 
+def placement_mismatch(
+    bag: BagData, course: Course, placement: Pose2D, course_frame: str | None
+) -> str:
+    """Say that only the placement differs, when the bag's course is ``course`` placed otherwise.
+
+    Scoring a bag of an anchored run with ``--course-frame odom`` puts the course elsewhere
+    than the controller did; the waypoints then differ by metres although the course is the
+    same (issue 17 §6). Returns '' when the recorded course is not ``course`` under the
+    recorded placement either.
+    """
+    from hrbr_fuzzy_nav.geometry.placement import IDENTITY, place_course  # noqa: PLC0415
+
+    recorded = bag.placement if bag.placement is not None else IDENTITY
+    if recorded == placement or course_mismatch(bag, place_course(course, recorded)):
+        return ''
+    return (
+        'the placement differs from the one recorded in the bag: the controller placed the '
+        f'course at {_pose_text(recorded)} (course_frame {bag.course_frame or "odom"}), '
+        f'--course-frame {course_frame} places it at {_pose_text(placement)}; without '
+        '--course-frame the bag is scored as recorded'
+    )
+
+
+def _pose_text(pose: Pose2D) -> str:
+    return f'x {pose.x:.3f} m, y {pose.y:.3f} m, yaw {pose.yaw:.3f} rad'
+
+
 def score_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav score``."""
     from hrbr_fuzzy_nav.evaluation.replay import (  # noqa: PLC0415 - lazy import
@@ -175,14 +204,20 @@ def score_command(args: argparse.Namespace) -> int:
         course_frame=args.course_frame,
     )
     placement = resolve_placement(bag, course, args.course_frame)
+    written = course
     course = place_course(course, placement)
     mismatch = course_mismatch(bag, course)  # the recorded ~/course is the placed one
+    field = '--course'
+    if mismatch:
+        placed_otherwise = placement_mismatch(bag, written, placement, args.course_frame)
+        if placed_otherwise:
+            mismatch, field = placed_otherwise, '--course-frame'
     if mismatch and args.strict:
-        msg = f'{args.course}: --course: {mismatch} (--strict)'
+        msg = f'{args.course}: {field}: {mismatch} (--strict)'
         raise InputError(msg)
     for warning in (
         *bag.warnings,
-        *([f'{args.course}: --course: {mismatch}'] if mismatch else []),
+        *([f'{args.course}: {field}: {mismatch}'] if mismatch else []),
     ):
         print(f'warning: {warning}', file=sys.stderr)
     if args.plot is not None:

@@ -344,6 +344,9 @@ def _load_params(model: str, path: Path) -> VehicleParams:
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     if model == 'dynamic':
+        from sim_jackal.vehicles import check_config_model  # noqa: PLC0415
+
+        check_config_model(path, 'dynamic')
         return load_jackal_params(path)
     vehicle = make_vehicle('kinematic', config_path=path)
     assert isinstance(vehicle, KinematicJackal)  # noqa: S101 - make_vehicle's contract

@@ -66,13 +66,28 @@ def load_presets(
     """Return the kinematic and dynamic presets (the shipped configs when not given)."""
     from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415
     from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-    from sim_jackal.vehicles import default_config_path, make_vehicle  # noqa: PLC0415
+    from sim_jackal.vehicles import (  # noqa: PLC0415
+        check_config_model,
+        default_config_path,
+        make_vehicle,
+    )
 
+    if vehicle_config is not None:
+        check_config_model(
+            vehicle_config,
+            'kinematic',
+            advice='give it to --dynamic-config, and a kinematic config to --vehicle-config',
+        )
     vehicle = make_vehicle('kinematic', config_path=vehicle_config)
     if not isinstance(vehicle, KinematicJackal):  # pragma: no cover - make_vehicle's contract
         msg = 'kinematic model expected'
         raise InputError(msg)
     dynamic_path = dynamic_config if dynamic_config is not None else default_config_path('dynamic')
+    check_config_model(
+        dynamic_path,
+        'dynamic',
+        advice='give it to --vehicle-config, and a dynamic config to --dynamic-config',
+    )
     return vehicle.params, load_jackal_params(dynamic_path)
 
 

@@ -44,7 +44,7 @@ import yaml
 
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker
-from hrbr_fuzzy_nav.params import LAW_NAMES
+from hrbr_fuzzy_nav.params import LAW_NAMES, MAX_SPEED_MPS
 from hrbr_fuzzy_nav.types import Pose2D
 from sim_jackal.errors import SimConfigError
 
@@ -260,9 +260,14 @@ def _entry(path: Path, base: Path, index: int, raw: object) -> RunEntry:
         isinstance(speed, bool)
         or not isinstance(speed, (int, float))
         or not math.isfinite(speed)
-        or speed <= 0.0
+        or not 0.0 < speed <= MAX_SPEED_MPS
     ):
-        raise _fail(str(path), f'{where}.speed', f'must be a number > 0 [m/s], got {speed!r}')
+        # Checked here, so the message names this field, not the bag scored with it.
+        raise _fail(
+            str(path),
+            f'{where}.speed',
+            f'must be a speed in (0, {MAX_SPEED_MPS:g}] m/s, got {speed!r}',
+        )
     bag = Path(raw['bag'])
     bag = bag if bag.is_absolute() else base / bag
     course = str(raw['course'])
