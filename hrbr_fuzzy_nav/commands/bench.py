@@ -65,13 +65,18 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser = subparsers.add_parser(
         'bench',
         help='run the benchmarks and write the performance report',
-        description='Run every bench/ script (each in its own interpreter) and write '
-        'docs/performance.md: each figure with its same-run baseline and ratio, the targets, '
-        'the machine and the date.',
+        description='Run every bench/ script (each in its own interpreter) and write the '
+        'performance report (docs/performance.md is the shipped one): each figure with its '
+        'same-run baseline and ratio, the targets, the machine and the date.',
     )
     parser.add_argument('--quick', action='store_true', help='small sizes (about a minute)')
     parser.add_argument(
-        '-o', '--out', type=Path, default=Path('docs/performance.md'), help='report path'
+        '-o',
+        '--out',
+        type=Path,
+        default=Path('performance.md'),
+        help='report path (default performance.md in the current folder; '
+        '-o docs/performance.md regenerates the shipped report)',
     )
     parser.add_argument('--bench-dir', type=Path, default=None, help='folder of the bench scripts')
     parser.add_argument(

@@ -44,7 +44,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     """Add ``sim`` (with ``sim calibrate``) to the ``hrbr-nav`` parser."""
     parser = subparsers.add_parser(
         'sim',
-        help='simulator tools (calibrate the kinematic model)',
+        help='simulator tools: calibrate a model (to the dynamic model or to real runs), '
+        'validate it against real runs, regenerate docs/sim_to_real.md',
         description='Tools for the sim_jackal vehicle models.',
     )
     commands = parser.add_subparsers(dest='sim_command', required=True, metavar='SIM_COMMAND')
@@ -91,8 +92,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--initial',
         type=Path,
         default=None,
-        help='kinematic config to start from; its limits and dt_s are kept (default: built-in '
-        'defaults)',
+        help='config to start the fit from: a kinematic config for the step fit (its limits '
+        'and dt_s are kept); with --from-runs a config of --model, or for --model dynamic '
+        'also a kinematic preset (default: built-in defaults / the shipped config)',
     )
     calibrate.add_argument(
         '--from-runs',
@@ -131,7 +133,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         ),
     )
     validate.add_argument('--runs', type=Path, required=True, metavar='RUNS.yaml')
-    validate.add_argument('--model', choices=('kinematic', 'dynamic'), default='kinematic')
+    validate.add_argument(
+        '--model',
+        choices=('kinematic', 'dynamic'),
+        default='kinematic',
+        help='vehicle model (default kinematic)',
+    )
     validate.add_argument(
         '--vehicle-config',
         type=Path,

@@ -109,7 +109,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument('--courses', nargs='+', required=True, help='training courses')
     parser.add_argument('--law', choices=LAW_NAMES, default='hrbr_fuzzy', help='law to tune')
     parser.add_argument(
-        '--model', choices=('kinematic', 'dynamic'), default='kinematic', help='tuning model'
+        '--model',
+        choices=('kinematic', 'dynamic'),
+        default='kinematic',
+        help='tuning model (default kinematic)',
     )
     parser.add_argument(
         '--vehicle-config',
@@ -126,8 +129,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='dynamic preset YAML (tuning with --model dynamic, and the report; default '
         'config/jackal.yaml)',
     )
-    parser.add_argument('--budget', type=int, default=2000, help='closed-loop course runs')
-    parser.add_argument('--seed', type=int, default=0, help='seed (>= 0)')
+    parser.add_argument(
+        '--budget', type=int, default=2000, help='closed-loop course runs (default 2000)'
+    )
+    parser.add_argument('--seed', type=int, default=0, help='seed (>= 0, default 0)')
     parser.add_argument('-o', '--output', type=Path, required=True, help='OUT.fis or OUT.yaml')
     parser.add_argument('--report', type=Path, default=None, help='report folder')
     parser.add_argument('--dask', default=None, help='Dask scheduler address')
