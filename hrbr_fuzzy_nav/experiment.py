@@ -18,11 +18,27 @@ if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
     from hrbr_fuzzy_nav.control.base import LawParams
+    from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.plotting import PlotRun
     from hrbr_fuzzy_nav.runner import RunResult
     from hrbr_fuzzy_nav.schema import ParamValue
+    from hrbr_fuzzy_nav.types import Pose2D
 
-__all__ = ['RunSpec', 'execute_run', 'plot_results', 'result_plot_run']
+__all__ = [
+    'DEFAULT_MAX_CROSS_TRACK_ERROR_M',
+    'RunSpec',
+    'execute_run',
+    'placed_course',
+    'plot_results',
+    'result_plot_run',
+]
+
+DEFAULT_MAX_CROSS_TRACK_ERROR_M = 5.0
+"""The geofence of a simulated run [m]: abort when |dist_err_line| exceeds it (issue 17 §6).
+
+No shipped run comes within a metre of it; it stops a run that has left the course (a
+free-running simulator once drove 1.3 km away) instead of driving on to the time limit.
+``hrbr-nav run`` and ``hrbr-nav closed-loop`` take ``--max-cross-track-error`` (0 = off)."""
 
 
 @dataclass(frozen=True)
@@ -47,6 +63,8 @@ class RunSpec:
             None.
         speed_ramp_time_s: speed ramp from rest over this time [s]; 0 = off.
         speed_ramp_distance_m: or over this distance of the nominal profile [m]; 0 = off.
+        max_cross_track_error_m: geofence: abort when |dist_err_line| exceeds it [m];
+            0 = off.
     """
 
     course_name: str
@@ -63,6 +81,7 @@ class RunSpec:
     start_pose: tuple[float, float, float] | None = None
     speed_ramp_time_s: float = 0.0
     speed_ramp_distance_m: float = 0.0
+    max_cross_track_error_m: float = DEFAULT_MAX_CROSS_TRACK_ERROR_M
 
     def __post_init__(self) -> None:
         definition = get_law(self.law)
@@ -76,14 +95,16 @@ class RunSpec:
         start_pose: tuple[float, float, float] | None = None,
         speed_ramp_time_s: float = 0.0,
         speed_ramp_distance_m: float = 0.0,
+        max_cross_track_error_m: float = DEFAULT_MAX_CROSS_TRACK_ERROR_M,
     ) -> RunSpec:
-        """Return a copy with the anchoring and speed-ramp options (issue 12)."""
+        """Return a copy with the anchoring, speed-ramp and geofence options (issue 12)."""
         return replace(
             self,
             course_frame=course_frame,
             start_pose=start_pose,
             speed_ramp_time_s=speed_ramp_time_s,
             speed_ramp_distance_m=speed_ramp_distance_m,
+            max_cross_track_error_m=max_cross_track_error_m,
         )
 
     def with_law_values(self, **values: ParamValue) -> RunSpec:
@@ -135,6 +156,29 @@ class RunSpec:
         return asdict(self)
 
 
+def placed_course(spec: RunSpec) -> tuple[Course, Pose2D]:
+    """Return the course of ``spec`` as the run sees it (placed with ``start_pose``) and the start.
+
+    The one course a run is driven on, scored against and drawn over (issue 17 §6: plots
+    drew the course as written beside a run placed elsewhere).
+
+    Raises:
+        CourseError: the course cannot be loaded.
+    """
+    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415 - keeps imports light
+    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415
+        place_course,
+        placement_for_start,
+    )
+    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
+
+    course = load_course(spec.course_name)
+    start = course.start if spec.start_pose is None else Pose2D(*spec.start_pose)
+    if spec.course_frame == 'start_pose':
+        course = place_course(course, placement_for_start(course.start, start))
+    return course, start
+
+
 def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
     """Load the course, build the law and the vehicle, and run the closed loop.
 
@@ -148,18 +192,13 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         CourseError: also when the course's speed is out of range.
         SimConfigError: a vehicle parameter is invalid.
     """
+    from hrbr_fuzzy_nav.control.geofence import Geofence  # noqa: PLC0415 - keeps imports light
     from hrbr_fuzzy_nav.control.ramp import SpeedRamp  # noqa: PLC0415
-    from hrbr_fuzzy_nav.control.registry import make_law  # noqa: PLC0415 - keeps imports light
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415
-        place_course,
-        placement_for_start,
-    )
+    from hrbr_fuzzy_nav.control.registry import make_law  # noqa: PLC0415
     from hrbr_fuzzy_nav.runner import default_max_time_s, run_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
-    course = load_course(spec.course_name)
+    course, start = placed_course(spec)
     speed_mps = resolve_speed(spec.speed_mps, course=course)
     params = spec.law_params(speed_mps)
     law = make_law(params)
@@ -168,13 +207,15 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         ramp_distance_m=spec.speed_ramp_distance_m,
         speed_mps=speed_mps,
     )
-    start = course.start if spec.start_pose is None else Pose2D(*spec.start_pose)
-    if spec.course_frame == 'start_pose':
-        course = place_course(course, placement_for_start(course.start, start))
     vehicle = make_vehicle(
         spec.model,
         delay_s=spec.delay_s,
         config_path=None if spec.vehicle_config is None else Path(spec.vehicle_config),
+    )
+    geofence = (
+        Geofence(max_cross_track_error=spec.max_cross_track_error_m)
+        if spec.max_cross_track_error_m > 0.0
+        else None
     )
     limit_s = (
         spec.max_time_s if spec.max_time_s is not None else default_max_time_s(course, speed_mps)
@@ -193,6 +234,7 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
             on_progress=on_progress,
             start=start,
             ramp=ramp,
+            geofence=geofence,
         )
 
     if not show_progress:
@@ -228,12 +270,20 @@ def result_plot_run(result: RunResult, *, label: str | None = None) -> PlotRun:
     )
 
 
-def plot_results(course_name: str, results: Sequence[RunResult], out_path: Path) -> None:
-    """Draw the course, each run's trajectory and ω(t) into one PNG."""
+def plot_results(course: Course | str, results: Sequence[RunResult], out_path: Path) -> None:
+    """Draw the course, each run's trajectory and ω(t) into one PNG.
+
+    Args:
+        course: the course the runs were driven on, as placed (:func:`placed_course`); a name
+            or path is loaded as written (the ``odom`` frame).
+        results: the runs.
+        out_path: the PNG to write.
+    """
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
-    course = load_course(course_name)
+    if isinstance(course, str):
+        course = load_course(course)
     models = sorted({r.model for r in results})
     laws = list(dict.fromkeys(r.law for r in results))
     plot_runs(

@@ -46,6 +46,7 @@ from hrbr_fuzzy_nav.control.registry import law_names
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker
+from hrbr_fuzzy_nav.params import MAX_SPEED_MPS
 from hrbr_fuzzy_nav.types import Pose2D
 from sim_jackal.errors import SimConfigError
 
@@ -62,6 +63,7 @@ __all__ = [
     'Manifest',
     'RealRun',
     'RunEntry',
+    'classify_poses',
     'course_stations',
     'distinct_poses',
     'load_manifest',
@@ -260,9 +262,14 @@ def _entry(path: Path, base: Path, index: int, raw: object) -> RunEntry:
         isinstance(speed, bool)
         or not isinstance(speed, (int, float))
         or not math.isfinite(speed)
-        or speed <= 0.0
+        or not 0.0 < speed <= MAX_SPEED_MPS
     ):
-        raise _fail(str(path), f'{where}.speed', f'must be a number > 0 [m/s], got {speed!r}')
+        # Checked here, so the message names this field, not the bag scored with it.
+        raise _fail(
+            str(path),
+            f'{where}.speed',
+            f'must be a speed in (0, {MAX_SPEED_MPS:g}] m/s, got {speed!r}',
+        )
     bag = Path(raw['bag'])
     bag = bag if bag.is_absolute() else base / bag
     course = str(raw['course'])
@@ -330,6 +337,25 @@ def course_stations(
             n = k + 1
             break
     return station[:n], error[:n], n
+
+
+def classify_poses(
+    t_s: FloatArray, x_m: FloatArray, y_m: FloatArray
+) -> tuple[Literal['timed', 'pose-only'], str]:
+    """Say whether odometry samples are ``timed`` or ``pose-only`` (module docstring), and why.
+
+    The one test ``--from-runs`` and ``--from-bag`` both apply (issue 17 §6).
+
+    Args:
+        t_s: the stamps [s].
+        x_m: positions x [m].
+        y_m: positions y [m].
+
+    Returns:
+        The kind and a one-line reason.
+    """
+    keep = distinct_poses(x_m, y_m)
+    return _classify(t_s[keep], len(t_s), keep.size)
 
 
 def _classify(

@@ -11,10 +11,17 @@ import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_choices_from_args
-from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.commands.outputs import (
+    add_force_argument,
+    check_output_dir,
+    check_output_file,
+)
 from hrbr_fuzzy_nav.commands.run import (
     DEFAULT_COURSE,
     add_anchoring_arguments,
+    add_geofence_argument,
+    check_geofence_argument,
+    course_frame_argument,
     default_delays_text,
     start_pose_argument,
 )
@@ -65,7 +72,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         type=float,
         default=None,
         metavar='R',
-        help='free-running at real-time factor R instead of lockstep',
+        help='free-running at real-time factor R > 0 instead of lockstep (1 = real time)',
     )
     parser.add_argument(
         '--speed',
@@ -92,7 +99,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=None,
         help='new folder for the bag and logs (default runs/<course>_<law>_<t>)',
     )
-    parser.add_argument('--domain-id', type=int, default=None, help='ROS_DOMAIN_ID to use')
+    add_force_argument(parser, 'the bag and logs of a non-empty --out folder')
+    parser.add_argument(
+        '--domain-id',
+        type=int,
+        default=None,
+        help='ROS_DOMAIN_ID to use (default: a free id in 1-101, reserved for the run)',
+    )
     parser.add_argument(
         '--plot',
         type=Path,
@@ -102,8 +115,11 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         '--json', action='store_true', help='print one JSON object per law, one per line'
     )
-    parser.add_argument('--timeout', type=float, default=1800.0, help='wall-clock limit [s]')
+    parser.add_argument(
+        '--timeout', type=float, default=1800.0, help='wall-clock limit [s] (default 1800)'
+    )
     add_anchoring_arguments(parser)
+    add_geofence_argument(parser)
     parser.set_defaults(handler=closed_loop_command)
 
 
@@ -117,8 +133,16 @@ def check_arguments(args: argparse.Namespace) -> None:
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
 
+    if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0.0):
+        # 0 would be the simulator's "as fast as possible" without lockstep: it free-runs ahead
+        # of the controller, and the robot leaves the course (issue 17 §6).
+        msg = (
+            f'--rate: must be a finite real-time factor > 0 (1 = real time; without --rate the '
+            f'run is in lockstep, as fast as the processes allow), got {args.rate!r}'
+        )
+        raise InputError(msg)
+    check_geofence_argument(args)
     for option, value, low, low_ok in (
-        ('--rate', args.rate, 0.0, True),
         ('--delay', args.delay, 0.0, True),
         ('--timeout', args.timeout, 0.0, False),
     ):
@@ -133,7 +157,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         msg = f'--domain-id: must be in [0, {MAX_DOMAIN_ID}], got {args.domain_id}'
         raise InputError(msg)
     if args.out is not None:
-        check_output_dir(args.out, '--out')
+        check_output_dir(args.out, '--out', result=True, force=args.force)
     start_pose_argument(args)
     for choice in law_choices_from_args(args):
         # The complete record and a law object: a bad file (.fis) exits 2 before any process.
@@ -149,8 +173,9 @@ def closed_loop_command(args: argparse.Namespace) -> int:
     from hrbr_fuzzy_nav.closed_loop import run_closed_loop  # noqa: PLC0415
 
     check_arguments(args)
+    args.course_frame = course_frame_argument(args)
     if args.plot is not None:
-        check_output_file(args.plot, '--plot', make_parents=True)
+        check_output_file(args.plot, '--plot')
     choices = {choice.law: choice for choice in law_choices_from_args(args)}
     laws: list[str] = list(choices)
     out = args.out
@@ -175,8 +200,12 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             timeout_s=args.timeout,
             plot=args.plot is not None,
             log=None if args.json else sys.stderr,
+            replace=args.force,
             course_frame=args.course_frame,
             start_pose=start_pose_argument(args),
+            extra_parameters={
+                'hrbr_controller': {'max_cross_track_error': float(args.max_cross_track_error)}
+            },
         )
         results.append(result)
         if args.json:
@@ -189,7 +218,7 @@ def closed_loop_command(args: argparse.Namespace) -> int:
             }
             print(json.dumps(payload, sort_keys=True, default=str))
     if args.plot is not None:
-        _plot(args.course, results, args.plot, model=args.model)
+        _plot(args.course, results, args.plot, model=args.model, course_frame=args.course_frame)
     if not args.json:
         print(format_closed_loop_table(args.course, args.model, results))
         if args.plot is not None:
@@ -211,14 +240,20 @@ def format_closed_loop_table(course: str, model: str, results: Sequence[ClosedLo
     for r in results:
         s = r.score
         law = str(s.get('law'))
+        done = 'abort' if s.get('aborted') else 'yes' if s.get('completed') else 'no'
         row = (
-            f'{law:14s} {"yes" if s.get("completed") else "no":5s} '
+            f'{law:14s} {done:5s} '
             f'{_number(s.get("rmse_m"))} {_number(s.get("max_error_m"))} {_number(s.get("cct_s"))}'
         )
         if paper and law in paper:
             p = paper[law]
             row += f'   {p.rmse_m:.4f} / {p.max_error_m:.4f} / {p.cct_s}'
         lines.append(row)
+    lines.extend(
+        f'  {r.score.get("law")} aborted: {r.score.get("abort_reason") or "aborted"}'
+        for r in results
+        if r.score.get('aborted')
+    )
     lines.extend(f'  bag {r.bag_path} ({r.wall_time_s:.1f} s wall)' for r in results)
     return '\n'.join(lines)
 
@@ -227,19 +262,32 @@ def _number(value: object) -> str:
     return f'{value:8.4f}' if isinstance(value, float) else f'{value!s:>8s}'
 
 
-def _plot(course: str, results: Sequence[ClosedLoopResult], out_path: Path, *, model: str) -> None:
+def _plot(
+    course: str,
+    results: Sequence[ClosedLoopResult],
+    out_path: Path,
+    *,
+    model: str,
+    course_frame: str | None,
+) -> None:
+    """Draw every law's run over the course placed as the evaluator scored it."""
     from hrbr_fuzzy_nav.evaluation.bag_plot import plot_run  # noqa: PLC0415 - keeps --help fast
     from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.evaluation.bag_score import resolve_placement  # noqa: PLC0415 - idem
     from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.placement import place_course  # noqa: PLC0415
     from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
+    bags = [read_bag(r.bag_path) for r in results]
     loaded = load_course(course)
+    # Every law starts from the same pose, so their bags record the same placement.
+    loaded = place_course(loaded, resolve_placement(bags[0], loaded, course_frame))
     runs = [
         plot_run(
-            read_bag(r.bag_path),
+            bag,
             label=f'{r.score.get("law")} (RMSE {_number(r.score.get("rmse_m")).strip()} m)',
         )
-        for r in results
+        for bag, r in zip(bags, results, strict=True)
     ]
     out_path.parent.mkdir(parents=True, exist_ok=True)
     laws = ', '.join(str(r.score.get('law')) for r in results)

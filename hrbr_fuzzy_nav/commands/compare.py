@@ -20,7 +20,11 @@ from hrbr_fuzzy_nav.commands.law_options import (
     law_choices_from_args,
     law_option_name,
 )
-from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.commands.outputs import (
+    add_force_argument,
+    check_output_dir,
+    check_output_file,
+)
 from hrbr_fuzzy_nav.control.registry import all_law_specs, make_law
 from hrbr_fuzzy_nav.errors import InputError
 
@@ -59,7 +63,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=None,
         help='vehicle model (default dynamic; kinematic with --quick)',
     )
-    parser.add_argument('--out', type=Path, default=Path('results'), help='output folder')
+    parser.add_argument(
+        '--out', type=Path, default=Path('results'), help='output folder (default results)'
+    )
+    add_force_argument(parser, 'write into a non-empty --out folder')
     parser.add_argument(
         '--rate',
         type=float,
@@ -125,9 +132,9 @@ def compare_command(args: argparse.Namespace) -> int:
     choices = law_choices_from_args(args)
     for choice in choices:  # a bad value or file exits 2 here, before any run
         make_law(choice.record())
-    check_output_dir(args.out, '--out')
+    check_output_dir(args.out, '--out', result=True, force=args.force)
     if args.docs is not None:
-        check_output_file(args.docs, '--docs', make_parents=True)
+        check_output_file(args.docs, '--docs')
     model = args.model or ('kinematic' if args.quick else 'dynamic')
     settings = CompareSettings(
         courses=tuple(str(c) for c in args.courses),

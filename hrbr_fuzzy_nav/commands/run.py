@@ -10,7 +10,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_choices_from_args
-from hrbr_fuzzy_nav.commands.outputs import check_output_file
+from hrbr_fuzzy_nav.commands.outputs import check_output_file, make_parents
 from hrbr_fuzzy_nav.errors import InputError
 
 if TYPE_CHECKING:
@@ -19,9 +19,12 @@ if TYPE_CHECKING:
 
 __all__ = [
     'add_anchoring_arguments',
+    'add_geofence_argument',
     'add_law_arguments',
     'add_model_arguments',
+    'check_geofence_argument',
     'check_run_options',
+    'course_frame_argument',
     'format_score_table',
     'register',
     'start_pose_argument',
@@ -29,6 +32,9 @@ __all__ = [
 
 MODEL_NAMES = ('kinematic', 'dynamic')
 
+
+MAX_GEOFENCE_M = 100.0
+"""The largest ``--max-cross-track-error``: the controller's ``max_cross_track_error`` range."""
 
 DEFAULT_COURSE = 'course2_c'
 """The course of ``run`` and ``closed-loop`` without ``--course`` (said in their ``--help``)."""
@@ -125,7 +131,7 @@ def add_anchoring_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         '--course-frame',
         choices=('odom', 'start_pose'),
-        default='odom',
+        default=None,
         help='odom: the course as written (default); start_pose: placed so that its start '
         'pose is the robot pose at the start',
     )
@@ -137,6 +143,23 @@ def add_anchoring_arguments(parser: argparse.ArgumentParser) -> None:
         metavar=('X', 'Y', 'YAW'),
         help="where the simulated robot starts [m m rad] (default: the course's start pose)",
     )
+
+
+def course_frame_argument(args: argparse.Namespace) -> str:
+    """Return ``--course-frame`` (``odom`` when not given), warning when it is ambiguous.
+
+    ``--start-pose`` without ``--course-frame`` starts the robot off a course left as written
+    (issue 17 §6: it scored a 3 m max error without a word): said on stderr, the behaviour is
+    kept (a start off the course is a test of its own).
+    """
+    if args.course_frame is None and args.start_pose is not None:
+        print(
+            'warning: --start-pose: the course stays as written (--course-frame odom, the '
+            'default), so the robot starts off it; give --course-frame start_pose to place '
+            'the course at the start pose (or --course-frame odom to keep it and silence this)',
+            file=sys.stderr,
+        )
+    return 'odom' if args.course_frame is None else str(args.course_frame)
 
 
 def start_pose_argument(args: argparse.Namespace) -> Pose2D | None:
@@ -187,7 +210,38 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar='M',
         help='... or over M metres of the nominal profile (default 0 = off)',
     )
+    add_geofence_argument(parser)
     parser.set_defaults(handler=run_command)
+
+
+def add_geofence_argument(parser: argparse.ArgumentParser) -> None:
+    """Add ``--max-cross-track-error`` (issue 17 §6), shared by run and closed-loop."""
+    from hrbr_fuzzy_nav.experiment import DEFAULT_MAX_CROSS_TRACK_ERROR_M  # noqa: PLC0415
+
+    parser.add_argument(
+        '--max-cross-track-error',
+        type=float,
+        default=DEFAULT_MAX_CROSS_TRACK_ERROR_M,
+        metavar='M',
+        help='geofence: abort the run (reported as aborted) when |dist_err_line| exceeds M '
+        f'metres (default {DEFAULT_MAX_CROSS_TRACK_ERROR_M:g}; 0 = off)',
+    )
+
+
+def check_geofence_argument(args: argparse.Namespace) -> float:
+    """Return ``--max-cross-track-error`` [m], checked.
+
+    Raises:
+        InputError: a negative or non-finite value.
+    """
+    value = float(args.max_cross_track_error)
+    if not (math.isfinite(value) and 0.0 <= value <= MAX_GEOFENCE_M):
+        msg = (
+            f'--max-cross-track-error: must be a finite number in [0, {MAX_GEOFENCE_M:g}] m '
+            f'(0 = off), got {value!r}'
+        )
+        raise InputError(msg)
+    return value
 
 
 def format_score_table(result: RunResult) -> str:
@@ -206,6 +260,8 @@ def format_score_table(result: RunResult) -> str:
         f'  saturation fraction  {s.saturation_fraction:.3f}',
         f'  sim / wall time      {result.sim_time_s:.2f} s / {result.wall_time_s:.2f} s',
     ]
+    if result.abort_reason:
+        lines.append(f'  aborted              {result.abort_reason}')
     return '\n'.join(lines)
 
 
@@ -215,10 +271,12 @@ def run_command(args: argparse.Namespace) -> int:
 
     check_run_options(args)
     if args.plot is not None:
-        check_output_file(args.plot, '--plot', make_parents=True)
+        check_output_file(args.plot, '--plot')
     if args.trace is not None:
         check_output_file(args.trace, '--trace')
     start = start_pose_argument(args)
+    args.course_frame = course_frame_argument(args)
+    geofence_m = check_geofence_argument(args)
     for option, value in (
         ('--speed-ramp-time', args.speed_ramp_time),
         ('--speed-ramp-distance', args.speed_ramp_distance),
@@ -231,16 +289,17 @@ def run_command(args: argparse.Namespace) -> int:
         start_pose=None if start is None else (start.x, start.y, start.yaw),
         speed_ramp_time_s=args.speed_ramp_time,
         speed_ramp_distance_m=args.speed_ramp_distance,
+        max_cross_track_error_m=geofence_m,
     )
     result = execute_run(spec, show_progress=not args.json)
     if args.trace is not None:
         from hrbr_fuzzy_nav.runner import write_trace_csv  # noqa: PLC0415
 
-        write_trace_csv(result, args.trace)
+        write_trace_csv(result, make_parents(args.trace))
     if args.plot is not None:
-        from hrbr_fuzzy_nav.experiment import plot_results  # noqa: PLC0415
+        from hrbr_fuzzy_nav.experiment import placed_course, plot_results  # noqa: PLC0415
 
-        plot_results(spec.course_name, [result], args.plot)
+        plot_results(placed_course(spec)[0], [result], args.plot)
     if args.json:
         print(json.dumps(result.to_dict(), sort_keys=True))
     else:

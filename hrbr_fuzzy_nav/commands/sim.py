@@ -44,7 +44,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     """Add ``sim`` (with ``sim calibrate``) to the ``hrbr-nav`` parser."""
     parser = subparsers.add_parser(
         'sim',
-        help='simulator tools (calibrate the kinematic model)',
+        help='simulator tools: calibrate a model (to the dynamic model or to real runs), '
+        'validate it against real runs, regenerate docs/sim_to_real.md',
         description='Tools for the sim_jackal vehicle models.',
     )
     commands = parser.add_subparsers(dest='sim_command', required=True, metavar='SIM_COMMAND')
@@ -73,7 +74,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=DEFAULT_OUTPUT,
         help=f'kinematic config file to write (default {DEFAULT_OUTPUT})',
     )
-    calibrate.add_argument('--force', action='store_true', help='overwrite the output file')
+    from hrbr_fuzzy_nav.commands.outputs import add_force_argument  # noqa: PLC0415
+
+    add_force_argument(calibrate, 'an existing -o preset')
     calibrate.add_argument(
         '--quick',
         action='store_true',
@@ -89,8 +92,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         '--initial',
         type=Path,
         default=None,
-        help='kinematic config to start from; its limits and dt_s are kept (default: built-in '
-        'defaults)',
+        help='config to start the fit from: a kinematic config for the step fit (its limits '
+        'and dt_s are kept); with --from-runs a config of --model, or for --model dynamic '
+        'also a kinematic preset (default: built-in defaults / the shipped config)',
     )
     calibrate.add_argument(
         '--from-runs',
@@ -129,7 +133,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         ),
     )
     validate.add_argument('--runs', type=Path, required=True, metavar='RUNS.yaml')
-    validate.add_argument('--model', choices=('kinematic', 'dynamic'), default='kinematic')
+    validate.add_argument(
+        '--model',
+        choices=('kinematic', 'dynamic'),
+        default='kinematic',
+        help='vehicle model (default kinematic)',
+    )
     validate.add_argument(
         '--vehicle-config',
         type=Path,
@@ -180,12 +189,7 @@ def calibrate_command(args: argparse.Namespace) -> int:
         msg = '--model: --model, --max-evaluations and --no-global apply to --from-runs'
         raise InputError(msg)
     output: Path = args.output
-    if output.exists() and not args.force:
-        msg = f'{output}: exists already; give --force to overwrite it'
-        raise InputError(msg)
-    if not output.parent.is_dir():
-        msg = f'{output}: directory {output.parent} does not exist (choose another -o)'
-        raise InputError(msg)
+    _check_output(output, force=args.force)
     initial = KinematicParams()
     if args.initial is not None:
         from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
@@ -222,23 +226,20 @@ def calibrate_command(args: argparse.Namespace) -> int:
 
 
 def _check_output(output: Path, *, force: bool) -> None:
-    if output.exists() and not force:
-        msg = f'{output}: exists already; give --force to overwrite it'
-        raise InputError(msg)
-    if output.is_dir():
-        msg = f'{output}: -o: is a directory, not a file'
-        raise InputError(msg)
-    if not output.parent.is_dir():
-        msg = f'{output}: directory {output.parent} does not exist (choose another -o)'
-        raise InputError(msg)
+    """A preset is a result: kept unless --force (:mod:`hrbr_fuzzy_nav.commands.outputs`)."""
+    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
+
+    check_output_file(output, '-o', result=True, force=force)
 
 
 def _write(output: Path, text: str, *, force: bool) -> None:
+    from hrbr_fuzzy_nav.commands.outputs import make_parents  # noqa: PLC0415
+
     try:
-        with output.open('w' if force else 'x', encoding='utf-8') as stream:
+        with make_parents(output).open('w' if force else 'x', encoding='utf-8') as stream:
             stream.write(text)
     except FileExistsError:
-        msg = f'{output}: exists already; give --force to overwrite it'
+        msg = f'{output}: -o: exists already (give --force to replace it)'
         raise InputError(msg) from None
     except OSError as err:
         msg = f'{output}: cannot write: {err}'
@@ -350,6 +351,9 @@ def _load_params(model: str, path: Path) -> VehicleParams:
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     if model == 'dynamic':
+        from sim_jackal.vehicles import check_config_model  # noqa: PLC0415
+
+        check_config_model(path, 'dynamic')
         return load_jackal_params(path)
     vehicle = make_vehicle('kinematic', config_path=path)
     assert isinstance(vehicle, KinematicJackal)  # noqa: S101 - make_vehicle's contract
@@ -360,7 +364,7 @@ def validate_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim validate``."""
     from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415 - lazy import
     from hrbr_fuzzy_nav.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
-    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
+    from hrbr_fuzzy_nav.commands.outputs import check_output_file, make_parents  # noqa: PLC0415
     from sim_jackal.vehicles import default_config_path  # noqa: PLC0415
 
     if args.plot is not None:
@@ -381,7 +385,7 @@ def validate_command(args: argparse.Namespace) -> int:
     if args.plot is not None:
         from hrbr_fuzzy_nav.calibration.figures import plot_comparisons  # noqa: PLC0415
 
-        plot_comparisons(comparisons, args.plot, title=f'{label} vs the real runs')
+        plot_comparisons(comparisons, make_parents(args.plot), title=f'{label} vs the real runs')
         if not args.json:
             print(f'wrote {args.plot}')
     return 0

@@ -129,13 +129,16 @@ def report_command(args: argparse.Namespace) -> int:
     from hrbr_fuzzy_nav.calibration.fit import leave_one_out  # noqa: PLC0415
     from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415
     from hrbr_fuzzy_nav.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
-    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
+    from hrbr_fuzzy_nav.commands.outputs import (  # noqa: PLC0415
+        check_output_file,
+        make_parents,
+    )
     from sim_jackal.dynamic.params import JackalParams, load_jackal_params  # noqa: PLC0415
     from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
     from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
 
     check_output_file(args.docs, '--docs')
-    check_output_file(args.figure, '--figure', make_parents=True)
+    check_output_file(args.figure, '--figure')
     kin_record = _calibration(args.kinematic_preset)
     dyn_record = _calibration(args.dynamic_preset)
     runs = load_runs(args.runs)
@@ -180,7 +183,7 @@ def report_command(args: argparse.Namespace) -> int:
         loo=loo,
         comparisons=comparisons,
     )
-    args.docs.write_text(text, encoding='utf-8')
+    make_parents(args.docs).write_text(text, encoding='utf-8')
     print(comparison_table(rows, markdown=False))
     print(f'wrote {args.docs} and {args.figure}')
     return 0

@@ -7,13 +7,18 @@ See :mod:`hrbr_fuzzy_nav.tuning` (issue 11). Courses are shipped names, YAML pat
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 import shlex
 import sys
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_values_from_args
-from hrbr_fuzzy_nav.commands.outputs import check_output_dir, check_output_file
+from hrbr_fuzzy_nav.commands.outputs import (
+    add_force_argument,
+    check_output_dir,
+    check_output_file,
+)
 from hrbr_fuzzy_nav.control.registry import get_law, law_params_yaml
 from hrbr_fuzzy_nav.errors import InputError
 
@@ -25,6 +30,15 @@ if TYPE_CHECKING:
     from sim_jackal.kinematic import KinematicParams
 
 __all__ = ['load_course_spec', 'load_presets', 'register']
+
+MIN_POPSIZE = 2
+"""The smallest CMA-ES population (cma refuses fewer: 'number of weights must be >= 2')."""
+
+MAX_POPSIZE = 10_000
+"""A population far beyond any useful one (cma's default for the 24 MF parameters is 13)."""
+
+MAX_DELAY_SPREAD_S = 1.0
+"""The plant variants' delay offset is below this [s] (the Jackal's delay is 0.075 s)."""
 
 DEFAULT_HOLDOUT = ('course2_c', 'course3_b', 'random:1', 'random:2', 'random:3')
 """Hold-out courses of the report: the paper's evaluation courses and random smooth ones."""
@@ -55,13 +69,28 @@ def load_presets(
     """Return the kinematic and dynamic presets (the shipped configs when not given)."""
     from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415
     from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-    from sim_jackal.vehicles import default_config_path, make_vehicle  # noqa: PLC0415
+    from sim_jackal.vehicles import (  # noqa: PLC0415
+        check_config_model,
+        default_config_path,
+        make_vehicle,
+    )
 
+    if vehicle_config is not None:
+        check_config_model(
+            vehicle_config,
+            'kinematic',
+            advice='give it to --dynamic-config, and a kinematic config to --vehicle-config',
+        )
     vehicle = make_vehicle('kinematic', config_path=vehicle_config)
     if not isinstance(vehicle, KinematicJackal):  # pragma: no cover - make_vehicle's contract
         msg = 'kinematic model expected'
         raise InputError(msg)
     dynamic_path = dynamic_config if dynamic_config is not None else default_config_path('dynamic')
+    check_config_model(
+        dynamic_path,
+        'dynamic',
+        advice='give it to --vehicle-config, and a dynamic config to --dynamic-config',
+    )
     return vehicle.params, load_jackal_params(dynamic_path)
 
 
@@ -74,18 +103,26 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
             'Tune the HRBR fuzzy membership functions (or the pure pursuit lookahead) with '
             'seeded CMA-ES on training courses, robust to the plant (several delay / speed '
             'variants around the preset), and report before/after on training and hold-out '
-            'courses on the kinematic and the dynamic preset.'
+            'courses on the kinematic and the dynamic preset. The hold-out courses are always '
+            'checked on the kinematic preset: a warning says on which ones the tuned law is '
+            'worse than the default. The presets default to the simulation models '
+            '(config/kinematic.yaml, config/jackal.yaml), not the real-robot ones.'
         ),
     )
     parser.add_argument('--courses', nargs='+', required=True, help='training courses')
     parser.add_argument(
-        '--model', choices=('kinematic', 'dynamic'), default='kinematic', help='tuning model'
+        '--model',
+        choices=('kinematic', 'dynamic'),
+        default='kinematic',
+        help='tuning model (default kinematic)',
     )
     parser.add_argument(
         '--vehicle-config',
         type=Path,
         default=None,
-        help='kinematic preset YAML for tuning and the report (default: config/kinematic.yaml)',
+        help='kinematic preset YAML for tuning and the report (default: config/kinematic.yaml, '
+        "the simulation's default model, NOT the real-robot preset config/kinematic_real.yaml "
+        'that docs/tuning.md tunes on)',
     )
     parser.add_argument(
         '--dynamic-config',
@@ -94,8 +131,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='dynamic preset YAML (tuning with --model dynamic, and the report; default '
         'config/jackal.yaml)',
     )
-    parser.add_argument('--budget', type=int, default=2000, help='closed-loop course runs')
-    parser.add_argument('--seed', type=int, default=0, help='seed (>= 0)')
+    parser.add_argument(
+        '--budget', type=int, default=2000, help='closed-loop course runs (default 2000)'
+    )
+    parser.add_argument('--seed', type=int, default=0, help='seed (>= 0, default 0)')
     parser.add_argument('-o', '--output', type=Path, required=True, help='OUT.fis or OUT.yaml')
     parser.add_argument('--report', type=Path, default=None, help='report folder')
     parser.add_argument('--dask', default=None, help='Dask scheduler address')
@@ -120,7 +159,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         '--no-dynamic-report', action='store_true', help='skip the dynamic rows of the report'
     )
-    parser.add_argument('--overwrite', action='store_true', help='replace an existing OUT file')
+    add_force_argument(
+        parser, 'an existing OUT file, a non-empty --report folder', overwrite_alias=True
+    )
     add_law_options(parser)  # the law tuned and its starting record (--fis: the starting .fis)
     parser.set_defaults(handler=tune_command)
 
@@ -138,15 +179,25 @@ def _check(args: argparse.Namespace) -> LawParams:
             f'{suffix or "no suffix"}'
         )
         raise InputError(msg)
-    if args.output.exists() and not args.overwrite:
-        msg = f'{args.output}: -o: exists (use --overwrite to replace it)'
-        raise InputError(msg)
-    check_output_file(args.output, '-o', make_parents=True)
+    check_output_file(args.output, '-o', result=True, force=args.force)
     if args.report is not None:
-        check_output_dir(args.report, '--report')
-    if args.budget < 1:
-        msg = f'--budget: must be >= 1, got {args.budget}'
+        check_output_dir(args.report, '--report', result=True, force=args.force)
+    # --budget is checked against the real lower bound (one generation) once the problem is
+    # known: minimum_budget().
+    if args.popsize is not None and not MIN_POPSIZE <= args.popsize <= MAX_POPSIZE:
+        msg = (
+            f'--popsize: must be an integer in [{MIN_POPSIZE}, {MAX_POPSIZE}] (CMA-ES needs '
+            f'at least {MIN_POPSIZE} candidates per generation; default 4 + 3 ln(d)), got '
+            f'{args.popsize}'
+        )
         raise InputError(msg)
+    for option, value, high, unit in (
+        ('--delay-spread', args.delay_spread, MAX_DELAY_SPREAD_S, ' s'),
+        ('--speed-spread', args.speed_spread, 1.0, ''),
+    ):
+        if not (math.isfinite(value) and 0.0 <= value < high):
+            msg = f'{option}: must be a finite number in [0, {high:g}){unit}, got {value!r}'
+            raise InputError(msg)
     if args.seed < 0:
         msg = f'--seed: must be >= 0, got {args.seed}'
         raise InputError(msg)
@@ -163,10 +214,16 @@ def tune_command(args: argparse.Namespace) -> int:
 
     from hrbr_fuzzy_nav.comparison.execute import dask_executor  # noqa: PLC0415 - idem
     from hrbr_fuzzy_nav.errors import ParamError  # noqa: PLC0415 - idem
-    from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, tune  # noqa: PLC0415 - idem
+    from hrbr_fuzzy_nav.tuning.cmaes import (  # noqa: PLC0415 - idem
+        TuneProblem,
+        budget_message,
+        minimum_budget,
+        tune,
+    )
     from hrbr_fuzzy_nav.tuning.objective import plant_variants  # noqa: PLC0415 - idem
     from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415 - idem
         evaluate_before_after,
+        holdout_regressions,
         write_report,
     )
 
@@ -189,6 +246,9 @@ def tune_command(args: argparse.Namespace) -> int:
             popsize=args.popsize,
             sigma0=args.sigma0,
         )
+        lowest = minimum_budget(problem)
+        if args.budget < lowest:
+            raise InputError(budget_message(problem, lowest))
         context = dask_executor(args.dask) if args.dask is not None else nullcontext(None)
         with context as executor:
             result = tune(
@@ -207,14 +267,19 @@ def tune_command(args: argparse.Namespace) -> int:
         f'tuned {args.law}: cost {result.cost_nominal:.4f} -> {result.cost_best:.4f} in '
         f'{result.runs} runs, {result.wall_time_s:.1f} s; wrote {args.output}'
     )
+    # The hold-out check always runs on the kinematic preset (batched: a second or so); the
+    # report adds the training courses and the dynamic preset.
+    rows = evaluate_before_after(
+        base,
+        result.params,
+        ([(c, 'training') for c in courses] if args.report is not None else [])
+        + [(c, 'hold-out') for c in holdout],
+        kinematic=kinematic,
+        dynamic=None if args.no_dynamic_report or args.report is None else dynamic,
+    )
+    for line in holdout_regressions(rows):
+        print(f'warning: {args.output}: {line}', file=sys.stderr)
     if args.report is not None:
-        rows = evaluate_before_after(
-            base,
-            result.params,
-            [(c, 'training') for c in courses] + [(c, 'hold-out') for c in holdout],
-            kinematic=kinematic,
-            dynamic=None if args.no_dynamic_report else dynamic,
-        )
         write_report(
             args.report,
             law=args.law,

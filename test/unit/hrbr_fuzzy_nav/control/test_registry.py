@@ -16,6 +16,14 @@ from hrbr_fuzzy_nav.laws.pure_pursuit import PurePursuitLaw
 from hrbr_fuzzy_nav.schema import ParamSpec
 
 
+@pytest.fixture(autouse=True)
+def _private_registry(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Laws registered by a test stay in that test (the registry is per process)."""
+    registry.law_names()  # loaded before it is copied
+    monkeypatch.setattr(registry, '_REGISTRY', dict(registry._REGISTRY))
+    monkeypatch.setattr(registry, '_SOURCES', dict(registry._SOURCES))
+
+
 def test_the_shipped_laws_are_registered_through_their_entry_points() -> None:
     from importlib import metadata
 

@@ -129,8 +129,8 @@ def test_tune_writes_a_law_parameter_file_that_run_reads(
         (['--law', 'hrbr_fuzzy', '-o', 'x.json'], '-o: hrbr_fuzzy writes a .fis or .yaml file'),
         (['--law', 'pure_pursuit', '--fis', 'x.fis', '-o', 'x.yaml'], '--fis: is a parameter of'),
         (['--law', 'pure_pursuit', '-o', 'x.fis'], '-o: pure_pursuit writes a .yaml file'),
-        (['-o', 'x.fis', '--budget', '0'], '--budget: must be >= 1'),
-        (['-o', 'x.fis', '--budget', '5'], 'too small for one generation'),
+        (['-o', 'x.fis', '--budget', '0'], '--budget: must be >= 28 closed-loop runs'),
+        (['-o', 'x.fis', '--budget', '5'], '--budget: must be >= 28 closed-loop runs'),
         (['-o', 'x.fis', '--seed', '-1'], '--seed: must be >= 0'),
     ],
 )
