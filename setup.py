@@ -24,7 +24,7 @@ setup(
     name=PACKAGE_NAME,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*', 'bench', 'bench.*']),
-    package_data={PACKAGE_NAME: ['py.typed', 'tuning/*.md'], 'sim_jackal': ['py.typed']},
+    package_data={PACKAGE_NAME: ['py.typed', 'reports/*.md'], 'sim_jackal': ['py.typed']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE_NAME]),
         ('share/' + PACKAGE_NAME, ['package.xml']),

@@ -39,4 +39,4 @@ mkdir -p "$OUT"
 # shellcheck disable=SC2086
 "$NAV" sensitivity --law pure_pursuit --courses $SENS_COURSES --samples "${SAMPLES:-32}" \
   --vehicle-config "$KINEMATIC" --seed "$SEED" -o "$OUT/sensitivity_pure_pursuit" --force
-"$PY" -m hrbr_fuzzy_nav.tuning.docs "$OUT" -o docs/tuning.md
+"$PY" -m hrbr_fuzzy_nav.reports.tuning "$OUT" -o docs/tuning.md

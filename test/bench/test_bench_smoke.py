@@ -14,7 +14,7 @@ from types import ModuleType
 import numpy as np
 import pytest
 
-from hrbr_fuzzy_nav.commands.bench import render_report
+from hrbr_fuzzy_nav.reports.performance import render_report
 
 BENCH = Path(__file__).resolve().parents[2] / 'bench'
 

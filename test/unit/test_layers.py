@@ -17,8 +17,9 @@ import runner`` is an import of the runner, not of the package). The rules:
 (c) **The calibration** fits the plant to real runs by driving the laws on courses, so it sits
     above both: it may import anything below (``sim_jackal``, the laws, runner, metrics,
     evaluation, geometry), but nothing of the layers that present results: ``commands``,
-    ``cli``, ``comparison``. Conversely only those layers import it: ``hrbr_fuzzy_nav.commands``
-    (``hrbr-nav sim calibrate|validate|report``) and the report tables of ``hrbr-nav compare``
+    ``cli``, ``comparison``, ``reports``. Conversely only those layers import it:
+    ``hrbr_fuzzy_nav.commands`` (``hrbr-nav sim calibrate|validate|report``), the pages
+    (``hrbr_fuzzy_nav.reports``) and the report tables of ``hrbr-nav compare``
     (``hrbr_fuzzy_nav.comparison.tables``, which show the calibrated preset beside the robot
     in ``hrbr-nav sim validate``'s table); no other module of ``hrbr_fuzzy_nav``.
 
@@ -54,9 +55,18 @@ FOUNDATION = (
 """The foundation of ``hrbr_fuzzy_nav``: these modules and everything below them."""
 
 CALIBRATION = 'hrbr_fuzzy_nav.calibration'
-CALIBRATION_IMPORTERS = ('hrbr_fuzzy_nav.commands', 'hrbr_fuzzy_nav.comparison.tables')
+CALIBRATION_IMPORTERS = (
+    'hrbr_fuzzy_nav.commands',
+    'hrbr_fuzzy_nav.comparison.tables',
+    'hrbr_fuzzy_nav.reports',
+)
 """Who may import the calibration besides itself (rule (c))."""
-ABOVE_CALIBRATION = ('hrbr_fuzzy_nav.commands', 'hrbr_fuzzy_nav.cli', 'hrbr_fuzzy_nav.comparison')
+ABOVE_CALIBRATION = (
+    'hrbr_fuzzy_nav.commands',
+    'hrbr_fuzzy_nav.cli',
+    'hrbr_fuzzy_nav.comparison',
+    'hrbr_fuzzy_nav.reports',
+)
 """The layers that present results: the calibration imports none of them (rule (c))."""
 
 TEMPORARY_EDGES: frozenset[tuple[str, str]] = frozenset()

@@ -1,6 +1,6 @@
 """Assemble ``docs/tuning.md`` from the tuning and sensitivity reports (scripts/tuning_docs.sh).
 
-Usage: ``python -m hrbr_fuzzy_nav.tuning.docs REPORTS_DIR -o docs/tuning.md`` where
+Usage: ``python -m hrbr_fuzzy_nav.reports.tuning REPORTS_DIR -o docs/tuning.md`` where
 ``REPORTS_DIR`` holds ``hrbr_fuzzy/`` and ``pure_pursuit/`` (``hrbr-nav tune --report``) and
 ``sensitivity_hrbr_fuzzy/`` / ``sensitivity_pure_pursuit/`` (``hrbr-nav sensitivity -o``). The
 measured targets of issue 11 §4 are computed here from the reports' rows.
