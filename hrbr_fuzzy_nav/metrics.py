@@ -42,7 +42,8 @@ import numpy as np
 
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.geometry.course import check_waypoints
-from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker
+from hrbr_fuzzy_nav.geometry.tracking import DEFAULT_FAR_POINT_K, SegmentTracker
+from hrbr_fuzzy_nav.params import DEFAULT_MAX_ANGULAR_VELOCITY
 from hrbr_fuzzy_nav.types import FloatArray, Pose2D
 
 if TYPE_CHECKING:
@@ -311,8 +312,8 @@ def score(
     *,
     speed_mps: float,
     commands: CommandLog | None = None,
-    max_angular_velocity: float = 4.0,
-    far_point_k: float = 0.95,
+    max_angular_velocity: float = DEFAULT_MAX_ANGULAR_VELOCITY,
+    far_point_k: float = DEFAULT_FAR_POINT_K,
 ) -> Score:
     """Score a run: the paper's RMSE/ME/CCT and this project's extra metrics (module doc).
 

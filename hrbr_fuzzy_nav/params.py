@@ -17,10 +17,13 @@ from hrbr_fuzzy_nav.errors import CourseError, ParamError
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.geometry.course import Course
 
-__all__ = ['MAX_SPEED_MPS', 'resolve_speed']
+__all__ = ['DEFAULT_MAX_ANGULAR_VELOCITY', 'MAX_SPEED_MPS', 'resolve_speed']
 
 MAX_SPEED_MPS: float = 2.0
 """The highest commanded speed accepted anywhere [m/s]: the Jackal's limit (PAPER.md §1)."""
+
+DEFAULT_MAX_ANGULAR_VELOCITY: float = 4.0
+"""The ω saturation of every law unless set [rad/s]: the Jackal's ±4 rad/s (PAPER.md §1)."""
 
 
 def resolve_speed(requested: float | None, *, course: Course, option: str = '--speed') -> float:

@@ -22,7 +22,8 @@ import math
 from typing import TYPE_CHECKING, Protocol
 
 from hrbr_fuzzy_nav.errors import ParamError
-from hrbr_fuzzy_nav.params import MAX_SPEED_MPS
+from hrbr_fuzzy_nav.geometry.tracking import DEFAULT_FAR_POINT_K
+from hrbr_fuzzy_nav.params import DEFAULT_MAX_ANGULAR_VELOCITY, MAX_SPEED_MPS
 from hrbr_fuzzy_nav.schema import ParamSpec, ParamValue, check_value
 
 if TYPE_CHECKING:
@@ -45,7 +46,7 @@ __all__ = [
 COMMON_LAW_SCHEMA: tuple[ParamSpec, ...] = (
     ParamSpec(
         'max_angular_velocity',
-        4.0,
+        DEFAULT_MAX_ANGULAR_VELOCITY,
         'the angular velocity command is saturated to ±this (PAPER.md §1)',
         0.01,
         10.0,
@@ -53,7 +54,7 @@ COMMON_LAW_SCHEMA: tuple[ParamSpec, ...] = (
     ),
     ParamSpec(
         'far_point_k',
-        0.95,
+        DEFAULT_FAR_POINT_K,
         'far point F = k·proj + (1−k)·B of the segment tracker (PAPER.md §2)',
         0.0,
         1.0,

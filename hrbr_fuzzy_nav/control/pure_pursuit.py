@@ -51,11 +51,15 @@ import numpy as np
 
 from hrbr_fuzzy_nav.errors import ControlError, ParamError
 from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
+from hrbr_fuzzy_nav.params import DEFAULT_MAX_ANGULAR_VELOCITY
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.types import FloatArray
 
-__all__ = ['PurePursuit', 'PurePursuitOutput']
+__all__ = ['DEFAULT_LOOKAHEAD_DISTANCE', 'PurePursuit', 'PurePursuitOutput']
+
+DEFAULT_LOOKAHEAD_DISTANCE: float = 0.5
+"""The lookahead distance L_d of the paper's pure pursuit [m] (PAPER.md §4)."""
 
 SQRT_EPS = math.sqrt(sys.float_info.epsilon)
 """MATLAB's ``sqrt(eps)`` = 1.4901161193847656e−08, the tolerance of the α ≈ π rule."""
@@ -160,8 +164,8 @@ class PurePursuit:
         self,
         *,
         desired_linear_velocity: float = 2.0,
-        max_angular_velocity: float = 4.0,
-        lookahead_distance: float = 0.5,
+        max_angular_velocity: float = DEFAULT_MAX_ANGULAR_VELOCITY,
+        lookahead_distance: float = DEFAULT_LOOKAHEAD_DISTANCE,
         use_textbook: bool = False,
     ) -> None:
         desired_linear_velocity = float(desired_linear_velocity)

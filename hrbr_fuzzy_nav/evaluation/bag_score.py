@@ -15,8 +15,9 @@ from hrbr_fuzzy_nav.errors import BagInputError
 from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag
 from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.geometry.placement import IDENTITY, place_course, placement_for_start
+from hrbr_fuzzy_nav.geometry.tracking import DEFAULT_FAR_POINT_K
 from hrbr_fuzzy_nav.metrics import score
-from hrbr_fuzzy_nav.params import resolve_speed
+from hrbr_fuzzy_nav.params import DEFAULT_MAX_ANGULAR_VELOCITY, resolve_speed
 from hrbr_fuzzy_nav.types import Pose2D
 
 if TYPE_CHECKING:
@@ -61,8 +62,8 @@ def score_bag(
     speed_mps: float | None = None,
     odom_topic: str | None = None,
     cmd_topic: str | None = None,
-    max_angular_velocity: float = 4.0,
-    far_point_k: float = 0.95,
+    max_angular_velocity: float = DEFAULT_MAX_ANGULAR_VELOCITY,
+    far_point_k: float = DEFAULT_FAR_POINT_K,
     course_frame: str | None = None,
 ) -> tuple[Score, BagData]:
     """Score a recorded run against a course with the one :func:`hrbr_fuzzy_nav.metrics.score`.

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from hrbr_fuzzy_nav.geometry.placement import COURSE_FRAMES
-from hrbr_fuzzy_nav.params import MAX_SPEED_MPS
+from hrbr_fuzzy_nav.geometry.tracking import DEFAULT_FAR_POINT_K
+from hrbr_fuzzy_nav.params import DEFAULT_MAX_ANGULAR_VELOCITY, MAX_SPEED_MPS
 from hrbr_fuzzy_nav.schema import ParamSpec
 
 __all__ = ['EVALUATOR_SETTINGS_SCHEMA']
@@ -24,14 +25,19 @@ EVALUATOR_SETTINGS_SCHEMA: tuple[ParamSpec, ...] = (
     ),
     ParamSpec(
         'max_angular_velocity',
-        4.0,
+        DEFAULT_MAX_ANGULAR_VELOCITY,
         'ω limit, for the saturation fraction [rad/s]',
         0.01,
         10.0,
         read_only=True,
     ),
     ParamSpec(
-        'far_point_k', 0.95, 'far point factor of the scoring tracker', 0.0, 1.0, read_only=True
+        'far_point_k',
+        DEFAULT_FAR_POINT_K,
+        'far point factor of the scoring tracker',
+        0.0,
+        1.0,
+        read_only=True,
     ),
     ParamSpec(
         'time_limit',

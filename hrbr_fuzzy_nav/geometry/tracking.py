@@ -36,12 +36,16 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.types import Pose2D
 
 __all__ = [
+    'DEFAULT_FAR_POINT_K',
     'LAST_SEGMENT_EXTENSION_M',
     'RESUME_TIE_TOLERANCE_M',
     'SegmentTracker',
     'TrackingState',
     'nearest_segment',
 ]
+
+DEFAULT_FAR_POINT_K: float = 0.95
+"""The far-point factor k of PAPER.md §2 unless set (F = k·proj + (1 − k)·B)."""
 
 RESUME_TIE_TOLERANCE_M = 0.25
 """With ``start_at_nearest``, segments this close to the nearest count as a tie and the lowest
@@ -138,7 +142,7 @@ class SegmentTracker:
         self,
         waypoints: npt.ArrayLike,
         *,
-        far_point_k: float = 0.95,
+        far_point_k: float = DEFAULT_FAR_POINT_K,
         start_at_nearest: bool = False,
     ) -> None:
         self.waypoints = check_waypoints(waypoints)

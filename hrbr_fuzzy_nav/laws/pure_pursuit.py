@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hrbr_fuzzy_nav.control.base import Diagnostics, LawDefinition
-from hrbr_fuzzy_nav.control.pure_pursuit import PurePursuit
+from hrbr_fuzzy_nav.control.pure_pursuit import DEFAULT_LOOKAHEAD_DISTANCE, PurePursuit
 from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.laws.tracked import STOP, TrackedLaw
 from hrbr_fuzzy_nav.schema import ParamSpec
@@ -31,7 +31,7 @@ __all__ = ['LAW', 'SCHEMA', 'PurePursuitLaw']
 SCHEMA: tuple[ParamSpec, ...] = (
     ParamSpec(
         'lookahead_distance',
-        0.5,
+        DEFAULT_LOOKAHEAD_DISTANCE,
         'pure pursuit lookahead distance L_d (PAPER.md §4)',
         0.01,
         10.0,

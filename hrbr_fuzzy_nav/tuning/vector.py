@@ -42,6 +42,7 @@ import numpy as np
 from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem, FuzzyVariable
 from hrbr_fuzzy_nav.control.fuzzy.membership import MembershipFunction
 from hrbr_fuzzy_nav.errors import FisError, ParamError
+from hrbr_fuzzy_nav.geometry.tracking import DEFAULT_FAR_POINT_K
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -259,7 +260,7 @@ class FisVector:
         self,
         system: FuzzySystem,
         *,
-        far_point_k: float = 0.95,
+        far_point_k: float = DEFAULT_FAR_POINT_K,
         tune_far_point: bool = False,
         use_symmetry: bool = True,
     ) -> None:
