@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 
 from geometry_msgs.msg import PointStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
+from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.clock import Clock, ClockType, ROSClock
 from rclpy.node import Node
@@ -59,7 +60,6 @@ from hrbr_fuzzy_nav.types import Command
 
 if TYPE_CHECKING:
     from builtin_interfaces.msg import Time
-    from rcl_interfaces.msg import SetParametersResult
     from rclpy.parameter import Parameter
     from rclpy.timer import Timer
 
@@ -172,8 +172,6 @@ class ControllerNode(Node):
 
     # -- parameters -------------------------------------------------------------------
     def _validate_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
-        from rcl_interfaces.msg import SetParametersResult  # noqa: PLC0415
-
         values = {p.name: p.value for p in parameters}
         try:
             settings = self.settings.with_values(values)

@@ -37,13 +37,16 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
+from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
 from hrbr_fuzzy_nav.evaluation.settings import EVALUATOR_SETTINGS_SCHEMA
+from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.geometry.placement import (
     IDENTITY,
     place_course,
     pose_to_mapping,
 )
 from hrbr_fuzzy_nav.params import resolve_speed
+from hrbr_fuzzy_nav.plotting import plot_runs
 from hrbr_fuzzy_nav.ros.conversions import twist_to_command
 from hrbr_fuzzy_nav.ros.parameters import declare_settings, parameter_values
 from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
@@ -51,7 +54,6 @@ from hrbr_fuzzy_nav.ros.spin import StopRequested, spin, stop_on_signals
 if TYPE_CHECKING:
     from collections.abc import Callable
 
-    from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder
 
 __all__ = ['EvaluatorNode', 'main']
 
@@ -71,9 +73,6 @@ class EvaluatorNode(Node):
         super().__init__('hrbr_evaluator')
         declare_settings(self, EVALUATOR_SETTINGS_SCHEMA)
         self.values = parameter_values(self, EVALUATOR_SETTINGS_SCHEMA)
-        from hrbr_fuzzy_nav.evaluation.recorder import BagRecorder  # noqa: PLC0415
-        from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-
         try:
             self.course = load_course(str(self.values['course']))  # fail fast on a bad course
         except InputError as err:
@@ -260,7 +259,6 @@ class EvaluatorNode(Node):
     def _plot(self) -> None:
         from hrbr_fuzzy_nav.evaluation.bag_plot import plot_run  # noqa: PLC0415 - only to plot
         from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag  # noqa: PLC0415 - rosbags, mcap
-        from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
 
         run = plot_run(
             read_bag(self.bag_path, odom_topic=self.odom_topic),

@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hrbr_fuzzy_nav.errors import ParamError
+from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi
 from sim_jackal.dynamic.params import JackalParams
 from sim_jackal.kinematic import step_boundaries
 
@@ -176,8 +177,6 @@ class BatchKinematic:
     @property
     def state(self) -> BatchState:
         """Return the current poses."""
-        from hrbr_fuzzy_nav.geometry.angles import wrap_to_pi  # noqa: PLC0415
-
         return BatchState(self._t_s, self._x.copy(), self._y.copy(), wrap_to_pi(self._yaw))
 
     # ------------------------------------------------------------------ the command FIFO

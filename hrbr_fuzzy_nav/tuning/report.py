@@ -176,10 +176,10 @@ def format_table(rows: Sequence[ComparisonRow]) -> str:
 
 
 def _plot_convergence(result: TuneResult, path: Path) -> None:
-    import matplotlib as mpl  # noqa: PLC0415
+    import matplotlib as mpl  # noqa: PLC0415 - matplotlib: heavy
 
     mpl.use('Agg')
-    import matplotlib.pyplot as plt  # noqa: PLC0415
+    import matplotlib.pyplot as plt  # noqa: PLC0415 - matplotlib: heavy
 
     runs = [g.runs for g in result.history]
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
@@ -198,10 +198,10 @@ def _plot_convergence(result: TuneResult, path: Path) -> None:
 
 def plot_membership(before: FuzzySystem, after: FuzzySystem, path: Path) -> None:
     """Draw every variable's terms before (dashed) and after (solid) tuning in one figure."""
-    import matplotlib as mpl  # noqa: PLC0415
+    import matplotlib as mpl  # noqa: PLC0415 - matplotlib: heavy
 
     mpl.use('Agg')
-    import matplotlib.pyplot as plt  # noqa: PLC0415
+    import matplotlib.pyplot as plt  # noqa: PLC0415 - matplotlib: heavy
 
     variables = list(
         zip(before.inputs + before.outputs, after.inputs + after.outputs, strict=True)
