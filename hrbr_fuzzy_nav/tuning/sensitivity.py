@@ -13,6 +13,7 @@ course), or Morris elementary effects (μ*, σ; r·(D + 1) runs per course) for 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+import json
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -135,8 +136,8 @@ def run_sensitivity(
     problem = {'num_vars': len(names), 'names': names, 'bounds': bounds}
     indices: dict[str, dict[str, list[float]]] = {}
     if method == 'sobol':
-        from SALib.analyze import sobol  # noqa: PLC0415
-        from SALib.sample import sobol as sobol_sample  # noqa: PLC0415
+        from SALib.analyze import sobol  # noqa: PLC0415 - SALib: heavy
+        from SALib.sample import sobol as sobol_sample  # noqa: PLC0415 - SALib: heavy
 
         x = sobol_sample.sample(problem, samples, calc_second_order=False, seed=seed)
         outputs = _evaluate(courses, space, preset, x)
@@ -146,8 +147,8 @@ def run_sensitivity(
                 k: [float(v) for v in s[k]] for k in ('S1', 'S1_conf', 'ST', 'ST_conf')
             }
     elif method == 'morris':
-        from SALib.analyze import morris  # noqa: PLC0415
-        from SALib.sample import morris as morris_sample  # noqa: PLC0415
+        from SALib.analyze import morris  # noqa: PLC0415 - SALib: heavy
+        from SALib.sample import morris as morris_sample  # noqa: PLC0415 - SALib: heavy
 
         x = morris_sample.sample(problem, samples, num_levels=4, seed=seed)
         outputs = _evaluate(courses, space, preset, x)
@@ -239,14 +240,23 @@ def format_sensitivity(result: SensitivityResult, *, top: int = 12) -> str:
 
 def write_sensitivity(result: SensitivityResult, directory: Path, *, command: str) -> None:
     """Write ``sensitivity.json``, ``sensitivity.md`` and the bar chart ``sensitivity.png``."""
-    import json  # noqa: PLC0415
+    directory.mkdir(parents=True, exist_ok=True)
+    _plot_sensitivity(result, directory / 'sensitivity.png')
+    _write_sensitivity_text(result, directory, command=command)
 
-    import matplotlib as mpl  # noqa: PLC0415
+
+def _plot_sensitivity(result: SensitivityResult, path: Path) -> None:
+    """Draw the bar chart of the most influential factors, one panel per output.
+
+    Args:
+        result: the indices to draw.
+        path: the PNG to write.
+    """
+    import matplotlib as mpl  # noqa: PLC0415 - matplotlib: heavy
 
     mpl.use('Agg')
-    import matplotlib.pyplot as plt  # noqa: PLC0415
+    import matplotlib.pyplot as plt  # noqa: PLC0415 - matplotlib: heavy
 
-    directory.mkdir(parents=True, exist_ok=True)
     fig, axes = plt.subplots(1, len(OUTPUTS), figsize=(11.0, 5.5))
     sobol = result.method == 'sobol'
     for ax, output in zip(axes, OUTPUTS, strict=True):
@@ -295,8 +305,18 @@ def write_sensitivity(result: SensitivityResult, directory: Path, *, command: st
         fontsize=7,
     )
     fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
-    fig.savefig(directory / 'sensitivity.png', dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _write_sensitivity_text(result: SensitivityResult, directory: Path, *, command: str) -> None:
+    """Write ``sensitivity.md`` (the ranked tables, the figure) and ``sensitivity.json``.
+
+    Args:
+        result: the indices to write.
+        directory: where the two files go.
+        command: the command line that produced ``result``, quoted in both files.
+    """
     text = [
         f'# Sensitivity ({result.method})',
         '',
