@@ -23,6 +23,8 @@ from typing import IO, TYPE_CHECKING
 
 from hrbr_fuzzy_nav.control.registry import get_law, resolve_law_params
 from hrbr_fuzzy_nav.errors import HrbrFuzzyNavError, InputError
+from hrbr_fuzzy_nav.geometry.course import load_course
+from hrbr_fuzzy_nav.params import resolve_speed
 from hrbr_fuzzy_nav.ros_domain import DomainReservation, reserve_domain_id
 
 if TYPE_CHECKING:
@@ -292,18 +294,79 @@ def run_closed_loop(
             the speed is out of range.
         HrbrFuzzyNavError: a node failed or the run timed out.
     """
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415 - light on use
-    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
-
     speed = resolve_speed(speed_mps, course=load_course(course))
     record = _law_record(law, law_values or {}, law_params_file, speed)
     bag_path = _prepare_out_dir(out_dir, replace=replace)
     # A domain no other run on this machine holds, until the nodes are stopped.
     reservation = reserve_domain_id() if domain_id is None else DomainReservation.given(domain_id)
-    domain = reservation.domain_id
-    env = ros_environment(domain)
-    extra = extra_parameters or {}
-    parameters: dict[str, dict[str, object]] = {
+    parameters = _node_parameters(
+        course=course,
+        law=law,
+        speed_mps=speed,
+        record=record,
+        bag_path=bag_path,
+        model=model,
+        lockstep=lockstep,
+        real_time_factor=real_time_factor,
+        delay_s=delay_s,
+        vehicle_config=vehicle_config,
+        odom_rate_hz=odom_rate_hz,
+        time_limit_s=time_limit_s,
+        plot=plot,
+    )
+    _anchor(parameters, course_frame, start_pose)
+    for name, values in (extra_parameters or {}).items():
+        parameters[name].update(values)
+    started = time.monotonic()
+    nodes: dict[str, NodeProcess] = {}
+    try:
+        _start_nodes(nodes, parameters, reservation.domain_id, out_dir=out_dir, log=log)
+        _wait_for_evaluator(nodes, started_s=started, timeout_s=timeout_s)
+    finally:
+        codes = {name: stop_process(node.process) for name, node in nodes.items()}
+        reservation.release()
+    score = _read_score(bag_path, nodes)
+    return ClosedLoopResult(score, bag_path, codes, time.monotonic() - started)
+
+
+def _node_parameters(
+    *,
+    course: str,
+    law: str,
+    speed_mps: float,
+    record: LawParams,
+    bag_path: Path,
+    model: str,
+    lockstep: bool,
+    real_time_factor: float,
+    delay_s: float | None,
+    vehicle_config: Path | None,
+    odom_rate_hz: float,
+    time_limit_s: float,
+    plot: bool,
+) -> dict[str, dict[str, object]]:
+    """The ROS parameters of the three nodes, by executable name.
+
+    Args:
+        course: course name or path, the same for all three.
+        law: the controller's law.
+        speed_mps: the resolved speed, the same for the controller and the evaluator [m/s].
+        record: the law's complete record (the controller's parameters; the evaluator takes
+            its ω limit and far-point factor).
+        bag_path: where the evaluator records.
+        model: the simulator's model.
+        lockstep: the simulator waits for each command.
+        real_time_factor: simulator pacing; 0 = as fast as possible.
+        delay_s: the simulator's command delay [s]; None: the vehicle config's (``-1``).
+        vehicle_config: the simulator's vehicle config; None: the shipped one (``''``).
+        odom_rate_hz: odometry rate of the simulator [Hz].
+        time_limit_s: the evaluator stops after this much odometry time; 0 = none [s].
+        plot: the evaluator draws score.png.
+
+    Returns:
+        ``{'jackal_sim': ..., 'hrbr_controller': ..., 'hrbr_evaluator': ...}``.
+    """
+    return {
         'jackal_sim': {
             'model': model,
             'course': course,
@@ -317,7 +380,7 @@ def run_closed_loop(
         'hrbr_controller': {
             'law': law,
             'course': course,
-            'linear_velocity': speed,
+            'linear_velocity': speed_mps,
             **record.values,
             'control_rate': 0.0,
         },
@@ -325,47 +388,84 @@ def run_closed_loop(
             'bag_path': str(bag_path),
             'course': course,
             'law': law,
-            'linear_velocity': speed,
+            'linear_velocity': speed_mps,
             'max_angular_velocity': record.max_angular_velocity,
             'far_point_k': record.far_point_k,
             'time_limit': time_limit_s,
             'plot': plot,
         },
     }
-    _anchor(parameters, course_frame, start_pose)
-    for name, values in extra.items():
-        parameters[name].update(values)
-    started = time.monotonic()
-    nodes: dict[str, NodeProcess] = {}
-    try:
-        # The evaluator and the controller first, so no odometry is published unrecorded.
-        for name in ('hrbr_evaluator', 'hrbr_controller', 'jackal_sim'):
-            nodes[name] = NodeProcess.start(name, parameters[name], env=env, log_dir=out_dir)
-            if log is not None:
-                print(f'started {name} (pid {nodes[name].process.pid}, domain {domain})', file=log)
-            if name in READY_MARKERS:
-                nodes[name].wait_for(READY_MARKERS[name])
-            if name == 'hrbr_controller':
-                # The recorder must hear the controller before the first odometry is answered.
-                nodes['hrbr_evaluator'].wait_for('matched /cmd_vel')
-        evaluator = nodes['hrbr_evaluator'].process
-        while evaluator.poll() is None:
-            for name in ('jackal_sim', 'hrbr_controller'):
-                code = nodes[name].process.poll()
-                if code is not None:
-                    msg = f'{name} exited with {code} mid-run:\n{nodes[name].log_tail()}'
-                    raise HrbrFuzzyNavError(msg)
-            if time.monotonic() - started > timeout_s:
-                msg = f'closed loop did not finish within {timeout_s:g} s'
+
+
+def _start_nodes(
+    nodes: dict[str, NodeProcess],
+    parameters: Mapping[str, Mapping[str, object]],
+    domain: int,
+    *,
+    out_dir: Path,
+    log: IO[str] | None,
+) -> None:
+    """Start the three nodes in order, each once the one before is ready.
+
+    The evaluator and the controller first, so no odometry is published unrecorded.
+
+    Args:
+        nodes: filled with each node as it starts, so the caller can stop the started ones
+            when a later one fails.
+        parameters: each node's parameters, by executable name.
+        domain: the ROS domain of the run.
+        out_dir: where the node logs go.
+        log: where to write progress lines (None: quiet).
+    """
+    env = ros_environment(domain)
+    for name in ('hrbr_evaluator', 'hrbr_controller', 'jackal_sim'):
+        nodes[name] = NodeProcess.start(name, parameters[name], env=env, log_dir=out_dir)
+        if log is not None:
+            print(f'started {name} (pid {nodes[name].process.pid}, domain {domain})', file=log)
+        if name in READY_MARKERS:
+            nodes[name].wait_for(READY_MARKERS[name])
+        if name == 'hrbr_controller':
+            # The recorder must hear the controller before the first odometry is answered.
+            nodes['hrbr_evaluator'].wait_for('matched /cmd_vel')
+
+
+def _wait_for_evaluator(
+    nodes: Mapping[str, NodeProcess], *, started_s: float, timeout_s: float
+) -> None:
+    """Wait until the evaluator exits (the run is over).
+
+    Args:
+        nodes: the three started nodes.
+        started_s: ``time.monotonic()`` at the start of the run [s].
+        timeout_s: wall-clock limit of the whole run [s].
+
+    Raises:
+        HrbrFuzzyNavError: the simulator or the controller exited first, or the run took
+            longer than ``timeout_s``.
+    """
+    evaluator = nodes['hrbr_evaluator'].process
+    while evaluator.poll() is None:
+        for name in ('jackal_sim', 'hrbr_controller'):
+            code = nodes[name].process.poll()
+            if code is not None:
+                msg = f'{name} exited with {code} mid-run:\n{nodes[name].log_tail()}'
                 raise HrbrFuzzyNavError(msg)
-            time.sleep(0.05)
-    finally:
-        codes = {name: stop_process(node.process) for name, node in nodes.items()}
-        reservation.release()
+        if time.monotonic() - started_s > timeout_s:
+            msg = f'closed loop did not finish within {timeout_s:g} s'
+            raise HrbrFuzzyNavError(msg)
+        time.sleep(0.05)
+
+
+def _read_score(bag_path: Path, nodes: Mapping[str, NodeProcess]) -> dict[str, object]:
+    """The evaluator's ``score.json`` in ``bag_path``.
+
+    Raises:
+        HrbrFuzzyNavError: the evaluator wrote none (its log's tail in the message).
+    """
     score_path = bag_path / 'score.json'
     if not score_path.is_file():
         tail = nodes['hrbr_evaluator'].log_tail() if 'hrbr_evaluator' in nodes else ''
         msg = f'the evaluator wrote no {score_path}:\n{tail}'
         raise HrbrFuzzyNavError(msg)
-    score = json.loads(score_path.read_text(encoding='utf-8'))
-    return ClosedLoopResult(score, bag_path, codes, time.monotonic() - started)
+    score: dict[str, object] = json.loads(score_path.read_text(encoding='utf-8'))
+    return score
