@@ -10,8 +10,16 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.control.registry import all_law_specs, get_law, resolve_law_params
+from hrbr_fuzzy_nav.control.registry import (
+    all_law_specs,
+    get_law,
+    make_law,
+    resolve_law_params,
+)
+from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.params import resolve_speed
+from hrbr_fuzzy_nav.types import Pose2D
+from sim_jackal.vehicles import make_vehicle
 
 if TYPE_CHECKING:
     import argparse
@@ -22,7 +30,6 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.plotting import PlotRun
     from hrbr_fuzzy_nav.runner import RunResult
     from hrbr_fuzzy_nav.schema import ParamValue
-    from hrbr_fuzzy_nav.types import Pose2D
 
 __all__ = [
     'DEFAULT_MAX_CROSS_TRACK_ERROR_M',
@@ -165,12 +172,10 @@ def placed_course(spec: RunSpec) -> tuple[Course, Pose2D]:
     Raises:
         CourseError: the course cannot be loaded.
     """
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415 - keeps imports light
-    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
         place_course,
         placement_for_start,
     )
-    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
 
     course = load_course(spec.course_name)
     start = course.start if spec.start_pose is None else Pose2D(*spec.start_pose)
@@ -192,11 +197,9 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
         CourseError: also when the course's speed is out of range.
         SimConfigError: a vehicle parameter is invalid.
     """
-    from hrbr_fuzzy_nav.control.geofence import Geofence  # noqa: PLC0415 - keeps imports light
-    from hrbr_fuzzy_nav.control.ramp import SpeedRamp  # noqa: PLC0415
-    from hrbr_fuzzy_nav.control.registry import make_law  # noqa: PLC0415
-    from hrbr_fuzzy_nav.runner import default_max_time_s, run_course  # noqa: PLC0415
-    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
+    from hrbr_fuzzy_nav.control.geofence import Geofence  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
+    from hrbr_fuzzy_nav.control.ramp import SpeedRamp  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
+    from hrbr_fuzzy_nav.runner import default_max_time_s, run_course  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
 
     course, start = placed_course(spec)
     speed_mps = resolve_speed(spec.speed_mps, course=course)
@@ -239,7 +242,7 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
 
     if not show_progress:
         return run(None)
-    from tqdm import tqdm  # noqa: PLC0415
+    from tqdm import tqdm  # noqa: PLC0415 - tqdm: heavy, only with a progress bar
 
     nominal_s = min(limit_s, course.length_m / max(speed_mps, 0.1))
     with tqdm(
@@ -259,7 +262,7 @@ def execute_run(spec: RunSpec, *, show_progress: bool = False) -> RunResult:
 
 def result_plot_run(result: RunResult, *, label: str | None = None) -> PlotRun:
     """Return a run's trajectory and commanded ω as a plot record (label: law and RMSE)."""
-    from hrbr_fuzzy_nav.plotting import PlotRun  # noqa: PLC0415
+    from hrbr_fuzzy_nav.plotting import PlotRun  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
 
     return PlotRun(
         label=label if label is not None else f'{result.law} (RMSE {result.score.rmse_m:.3f} m)',
@@ -279,8 +282,7 @@ def plot_results(course: Course | str, results: Sequence[RunResult], out_path: P
         results: the runs.
         out_path: the PNG to write.
     """
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
+    from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
 
     if isinstance(course, str):
         course = load_course(course)

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 from concurrent.futures import Executor, as_completed
 from contextlib import contextmanager
+import importlib
 import multiprocessing
 import os
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.experiment import RunSpec, execute_run
+from hrbr_fuzzy_nav.geometry.course import load_course
 
 if TYPE_CHECKING:
     from collections.abc import Iterator, Sequence
@@ -28,8 +30,6 @@ __all__ = ['dask_executor', 'local_executor', 'open_executor', 'run_specs']
 
 def _expected_cost(spec: RunSpec) -> float:
     """A rough relative cost of a run, to start the longest runs first."""
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-
     length_m = load_course(spec.course_name).length_m
     model_factor = 20.0 if spec.model == 'dynamic' else 1.0
     return length_m * (model_factor + spec.control_rate_hz / 100.0)
@@ -43,7 +43,7 @@ def local_executor(jobs: int | None = None) -> Executor:
     Raises:
         InputError: ``jobs`` < 1.
     """
-    from concurrent.futures import ProcessPoolExecutor  # noqa: PLC0415
+    from concurrent.futures import ProcessPoolExecutor  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
 
     workers = jobs if jobs is not None else (os.cpu_count() or 1)
     if workers < 1:
@@ -60,8 +60,6 @@ def _dask_client(address: str) -> object:
     Raises:
         InputError: ``distributed`` is not installed, or the scheduler cannot be reached.
     """
-    import importlib  # noqa: PLC0415
-
     try:
         distributed = importlib.import_module('distributed')
     except ImportError:
@@ -137,7 +135,7 @@ def run_specs(
     order = sorted(range(len(specs)), key=lambda i: -_expected_cost(specs[i]))
     futures = {executor.submit(execute_run, specs[i]): i for i in order}
     results: dict[int, RunResult] = {}
-    from tqdm import tqdm  # noqa: PLC0415
+    from tqdm import tqdm  # noqa: PLC0415 - tqdm: heavy
 
     with tqdm(
         total=len(specs), unit='run', desc='compare', disable=None if show_progress else True

@@ -13,11 +13,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+import yaml
 
 from hrbr_fuzzy_nav.control.registry import get_law
 from hrbr_fuzzy_nav.errors import InputError
 from hrbr_fuzzy_nav.experiment import RunSpec
+from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.paper import FAR_POINT_K_VALUES, LOOKAHEAD_SWEEP_SQRT_MSE_M
+from hrbr_fuzzy_nav.resources import config_dir
+from sim_jackal.vehicles import default_config_path, make_vehicle
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.schema import ParamValue
@@ -274,10 +278,6 @@ class Job:
 
 def _run_up_course_file(course_name: str, run_up_m: float, folder: Path) -> Path:
     """Write ``course_name`` with a straight run-up of ``run_up_m`` before its first waypoint."""
-    import yaml  # noqa: PLC0415
-
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-
     course = load_course(course_name)
     points = course.waypoints
     direction = points[1] - points[0]
@@ -297,10 +297,6 @@ def _run_up_course_file(course_name: str, run_up_m: float, folder: Path) -> Path
 
 def _vehicle_config_file(variant: Variant, folder: Path) -> Path:
     """Write the shipped dynamic-model config with the variant's overrides; return its path."""
-    import yaml  # noqa: PLC0415
-
-    from sim_jackal.vehicles import default_config_path  # noqa: PLC0415
-
     data = yaml.safe_load(default_config_path('dynamic').read_text(encoding='utf-8'))
     for name, value in variant.vehicle_overrides:
         if name not in data:
@@ -367,8 +363,6 @@ def plan_jobs(settings: CompareSettings, *, work_dir: Path | None = None) -> lis
                     continue
                 vehicle_config = str(_vehicle_config_file(variant, work_dir / 'variants'))
             elif variant.vehicle_preset:
-                from hrbr_fuzzy_nav.resources import config_dir  # noqa: PLC0415
-
                 vehicle_config = str(config_dir() / variant.vehicle_preset)
             for course in settings.courses:
                 course_file = (
@@ -394,8 +388,6 @@ def effective_delay_s(settings: CompareSettings) -> float:
     """Return the command delay the runs use [s]: the settings', else the vehicle config's."""
     if settings.delay_s is not None:
         return settings.delay_s
-    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
-
     vehicle = make_vehicle(settings.model)
     delay: object = getattr(vehicle, 'delay_s', None)
     if not isinstance(delay, float):

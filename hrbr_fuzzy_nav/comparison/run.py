@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+import json
 import math
 from pathlib import Path
+import time
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.comparison.execute import run_specs
 from hrbr_fuzzy_nav.comparison.figures import write_figures
 from hrbr_fuzzy_nav.comparison.plan import CompareSettings, Job, plan_jobs
 from hrbr_fuzzy_nav.comparison.tables import build_table, format_table_md
+from hrbr_fuzzy_nav.geometry.course import load_course
 
 if TYPE_CHECKING:
     from concurrent.futures import Executor
@@ -60,11 +63,6 @@ def run_compare(
     Raises:
         InputError: an empty course or law list, an unknown course, or bad settings.
     """
-    import json  # noqa: PLC0415
-    import time  # noqa: PLC0415
-
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-
     for course in settings.courses:
         load_course(course)  # fail fast, before any worker starts
     out_dir = Path(out_dir)
