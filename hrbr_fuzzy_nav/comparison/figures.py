@@ -19,12 +19,14 @@ from hrbr_fuzzy_nav.comparison.plan import (
     effective_delay_s,
 )
 from hrbr_fuzzy_nav.experiment import result_plot_run
+from hrbr_fuzzy_nav.geometry.course import load_course
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from pathlib import Path
 
     from hrbr_fuzzy_nav.geometry.course import Course
+    from hrbr_fuzzy_nav.plotting import PlotRun
     from hrbr_fuzzy_nav.runner import RunResult
 
 __all__ = ['FIGURE_DPI', 'ZOOM_HALF_WIDTH_M', 'write_figures', 'zoom_center']
@@ -38,7 +40,7 @@ def zoom_center(course: Course, results: Sequence[RunResult]) -> tuple[float, fl
 
     The representative turn of the paper's zoomed figures: where the laws differ most.
     """
-    from hrbr_fuzzy_nav.metrics import distance_to_polyline  # noqa: PLC0415
+    from hrbr_fuzzy_nav.metrics import distance_to_polyline  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
 
     best_distance, best_point = -1.0, course.waypoints[0]
     for result in results:
@@ -60,21 +62,38 @@ def write_figures(
     law: paper Figs. 8–13), the k sweep (Fig. 4), the lookahead sweep (Fig. 6) and the
     pure pursuit ω(t) on the step course (Fig. 7).
     """
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.plotting import (  # noqa: PLC0415
-        PlotRun,
-        plot_angular_velocities,
-        plot_comparison,
-        plot_sweep,
-    )
-
-    figures: dict[str, str] = {}
     pairs = list(zip(jobs, results, strict=True))
     describe = (
         f'{settings.model} model, {settings.control_rate_hz:g} Hz, '
         f'delay {effective_delay_s(settings):g} s'
     )
-    for course_name in settings.courses:
+    return {
+        **_course_figures(settings.courses, pairs, folder, describe),
+        **_sweep_figures(pairs, folder, describe),
+    }
+
+
+def _course_figures(
+    courses: Sequence[str],
+    pairs: Sequence[tuple[Job, RunResult]],
+    folder: Path,
+    describe: str,
+) -> dict[str, str]:
+    """Draw one figure per course with the main runs on it (paper Figs. 8–13).
+
+    Args:
+        courses: the compared courses, in order; one without main runs gets no figure.
+        pairs: every job with its result.
+        folder: where the PNGs go.
+        describe: the model, rate and delay, for the titles.
+
+    Returns:
+        course name → file name.
+    """
+    from hrbr_fuzzy_nav.plotting import plot_comparison  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
+
+    figures: dict[str, str] = {}
+    for course_name in courses:
         runs = [r for j, r in pairs if j.group == 'main' and j.course == course_name]
         if not runs:
             continue
@@ -91,17 +110,38 @@ def write_figures(
             dpi=FIGURE_DPI,
         )
         figures[course.name] = name
+    return figures
 
-    def group_runs(group: str, label: str) -> list[PlotRun]:
-        return [
-            result_plot_run(
-                r, label=label.format(**j.spec.law_params().values, rmse=r.score.rmse_m)
-            )
-            for j, r in pairs
-            if j.group == group
-        ]
 
-    k_runs = group_runs('k_sweep', 'k = {far_point_k:g}')
+def _group_runs(pairs: Sequence[tuple[Job, RunResult]], group: str, label: str) -> list[PlotRun]:
+    """The runs of one job group as plot records, labelled by ``label`` (law parameters, rmse)."""
+    return [
+        result_plot_run(r, label=label.format(**j.spec.law_params().values, rmse=r.score.rmse_m))
+        for j, r in pairs
+        if j.group == group
+    ]
+
+
+def _sweep_figures(
+    pairs: Sequence[tuple[Job, RunResult]], folder: Path, describe: str
+) -> dict[str, str]:
+    """Draw the k sweep (Fig. 4), the lookahead sweep (Fig. 6) and the step ω(t) (Fig. 7).
+
+    Args:
+        pairs: every job with its result; a figure whose group has no runs is not drawn.
+        folder: where the PNGs go.
+        describe: the model, rate and delay, for the titles.
+
+    Returns:
+        figure name → file name.
+    """
+    from hrbr_fuzzy_nav.plotting import (  # noqa: PLC0415 - keeps --help fast (compare's parser loads it)
+        plot_angular_velocities,
+        plot_sweep,
+    )
+
+    figures: dict[str, str] = {}
+    k_runs = _group_runs(pairs, 'k_sweep', 'k = {far_point_k:g}')
     if k_runs:
         plot_sweep(
             load_course(K_SWEEP_COURSE),
@@ -111,8 +151,8 @@ def write_figures(
             dpi=FIGURE_DPI,
         )
         figures['k_sweep'] = 'k_sweep.png'
-    lookahead_runs = group_runs(
-        'lookahead_sweep', 'L = {lookahead_distance:.2f} m (√MSE {rmse:.3f} m)'
+    lookahead_runs = _group_runs(
+        pairs, 'lookahead_sweep', 'L = {lookahead_distance:.2f} m (√MSE {rmse:.3f} m)'
     )
     if lookahead_runs:
         plot_sweep(
@@ -123,7 +163,7 @@ def write_figures(
             dpi=FIGURE_DPI,
         )
         figures['lookahead_sweep'] = 'lookahead_sweep.png'
-    step_runs = group_runs('step', 'L = {lookahead_distance:.2f} m')
+    step_runs = _group_runs(pairs, 'step', 'L = {lookahead_distance:.2f} m')
     if step_runs:
         plot_angular_velocities(
             step_runs,
