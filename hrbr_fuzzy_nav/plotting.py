@@ -15,6 +15,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker
+from hrbr_fuzzy_nav.types import Pose2D
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -118,7 +120,7 @@ def _draw_course(axes: Axes, course: Course) -> None:
 
 
 def _save(figure: Figure, out_path: Path, *, dpi: int = DEFAULT_DPI) -> Path:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: PLC0415
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: PLC0415 - matplotlib: heavy
 
     FigureCanvasAgg(figure)
     out_path = Path(out_path)
@@ -157,9 +159,6 @@ def cross_track_errors(course: Course, run: PlotRun) -> tuple[FloatArray, FloatA
     :func:`hrbr_fuzzy_nav.metrics.score` does (PAPER.md §2), up to the pose at which the course
     is complete (the poses recorded after it are not part of the run).
     """
-    from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker  # noqa: PLC0415
-    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
-
     tracker = SegmentTracker(course.waypoints)
     errors: list[float] = []
     for x, y in zip(run.x_m.tolist(), run.y_m.tolist(), strict=True):
@@ -267,9 +266,9 @@ def plot_comparison(
     if not (math.isfinite(zoom_half_width_m) and zoom_half_width_m > 0.0):
         msg = f'zoom_half_width_m: must be a finite number > 0, got {zoom_half_width_m!r}'
         raise InputError(msg)
-    from matplotlib.colors import to_hex  # noqa: PLC0415
+    from matplotlib.colors import to_hex  # noqa: PLC0415 - matplotlib: heavy
     from matplotlib.figure import Figure as FigureClass  # noqa: PLC0415 - heavy, only here
-    from matplotlib.patches import Rectangle  # noqa: PLC0415
+    from matplotlib.patches import Rectangle  # noqa: PLC0415 - matplotlib: heavy
 
     figure = FigureClass(figsize=(10.0, 7.5), layout='constrained')
     grid = figure.add_gridspec(2, 2, width_ratios=[1.6, 1.0], height_ratios=[2.2, 1.0])
@@ -325,7 +324,7 @@ def plot_sweep(
     Returns:
         The path written.
     """
-    from matplotlib.colors import to_hex  # noqa: PLC0415
+    from matplotlib.colors import to_hex  # noqa: PLC0415 - matplotlib: heavy
     from matplotlib.figure import Figure as FigureClass  # noqa: PLC0415 - heavy, only here
 
     if with_angular_velocity:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -62,10 +62,8 @@ def config_model(path: Path) -> str | None:
     keys); a dynamic one has :class:`~sim_jackal.dynamic.params.JackalParams` fields that the
     kinematic model does not have. An unreadable file gives None (its loader says why).
     """
-    from dataclasses import fields  # noqa: PLC0415
-
-    from sim_jackal.dynamic.params import JackalParams  # noqa: PLC0415
-    from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415
+    from sim_jackal.dynamic.params import JackalParams  # noqa: PLC0415 - keeps --help fast (the parsers load this module)
+    from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415 - keeps --help fast (the parsers load this module)
 
     try:
         data = yaml.safe_load(path.read_text(encoding='utf-8'))
