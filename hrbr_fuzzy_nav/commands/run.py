@@ -12,10 +12,18 @@ from typing import TYPE_CHECKING
 from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_choices_from_args
 from hrbr_fuzzy_nav.commands.outputs import check_output_file, make_parents
 from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.experiment import (
+    DEFAULT_MAX_CROSS_TRACK_ERROR_M,
+    RunSpec,
+    execute_run,
+    placed_course,
+    plot_results,
+)
+from hrbr_fuzzy_nav.types import Pose2D
+from sim_jackal import vehicles
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.runner import RunResult
-    from hrbr_fuzzy_nav.types import Pose2D
 
 __all__ = [
     'add_anchoring_arguments',
@@ -44,12 +52,10 @@ def default_delays_text() -> str:
     """Say each model's default command delay, read from its shipped config file."""
     import yaml  # noqa: PLC0415 - only for --help
 
-    from sim_jackal.vehicles import MODEL_NAMES, default_config_path  # noqa: PLC0415
-
     parts = []
-    for model in MODEL_NAMES:
+    for model in vehicles.MODEL_NAMES:
         try:
-            data = yaml.safe_load(default_config_path(model).read_text(encoding='utf-8'))
+            data = yaml.safe_load(vehicles.default_config_path(model).read_text(encoding='utf-8'))
             value = (data.get('kinematic', data) if isinstance(data, dict) else {}).get('delay_s')
         except (OSError, yaml.YAMLError):
             value = None
@@ -168,8 +174,6 @@ def start_pose_argument(args: argparse.Namespace) -> Pose2D | None:
     Raises:
         InputError: a non-finite number, or a yaw outside [−π, π].
     """
-    from hrbr_fuzzy_nav.types import Pose2D  # noqa: PLC0415
-
     if args.start_pose is None:
         return None
     x, y, yaw = (float(v) for v in args.start_pose)
@@ -216,8 +220,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 def add_geofence_argument(parser: argparse.ArgumentParser) -> None:
     """Add ``--max-cross-track-error`` (issue 17 §6), shared by run and closed-loop."""
-    from hrbr_fuzzy_nav.experiment import DEFAULT_MAX_CROSS_TRACK_ERROR_M  # noqa: PLC0415
-
     parser.add_argument(
         '--max-cross-track-error',
         type=float,
@@ -267,8 +269,6 @@ def format_score_table(result: RunResult) -> str:
 
 def run_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav run``."""
-    from hrbr_fuzzy_nav.experiment import RunSpec, execute_run  # noqa: PLC0415 - lazy import
-
     check_run_options(args)
     if args.plot is not None:
         check_output_file(args.plot, '--plot')
@@ -293,12 +293,10 @@ def run_command(args: argparse.Namespace) -> int:
     )
     result = execute_run(spec, show_progress=not args.json)
     if args.trace is not None:
-        from hrbr_fuzzy_nav.runner import write_trace_csv  # noqa: PLC0415
+        from hrbr_fuzzy_nav.runner import write_trace_csv  # noqa: PLC0415 - keeps --help fast
 
         write_trace_csv(result, make_parents(args.trace))
     if args.plot is not None:
-        from hrbr_fuzzy_nav.experiment import placed_course, plot_results  # noqa: PLC0415
-
         plot_results(placed_course(spec)[0], [result], args.plot)
     if args.json:
         print(json.dumps(result.to_dict(), sort_keys=True))

@@ -18,6 +18,8 @@ from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.commands.outputs import check_output_file, make_parents
 from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.geometry.course import load_course
+from hrbr_fuzzy_nav.params import resolve_speed
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.evaluation.bag_reader import BagData
@@ -131,7 +133,7 @@ def course_mismatch(bag: BagData, course: Course) -> str:
     The controller publishes the waypoints it tracks on ``~/course`` (nav_msgs/Path,
     latched) and the evaluator records it; a bag without it cannot be checked.
     """
-    from hrbr_fuzzy_nav.metrics import polyline_difference_m  # noqa: PLC0415
+    from hrbr_fuzzy_nav.metrics import polyline_difference_m  # noqa: PLC0415 - keeps --help fast
 
     recorded = bag.course_waypoints
     if recorded is None or len(recorded) < 2:
@@ -155,7 +157,7 @@ def placement_mismatch(
     same (issue 17 §6). Returns '' when the recorded course is not ``course`` under the
     recorded placement either.
     """
-    from hrbr_fuzzy_nav.geometry.placement import IDENTITY, place_course  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.placement import IDENTITY, place_course  # noqa: PLC0415 - keeps --help fast
 
     recorded = bag.placement if bag.placement is not None else IDENTITY
     if recorded == placement or course_mismatch(bag, place_course(course, recorded)):
@@ -178,9 +180,10 @@ def score_command(args: argparse.Namespace) -> int:
         resolve_placement,
         score_bag,
     )
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.geometry.placement import place_course, pose_to_mapping  # noqa: PLC0415
-    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415 - keeps --help fast
+        place_course,
+        pose_to_mapping,
+    )
 
     value = args.max_angular_velocity
     if not (math.isfinite(value) and value > 0.0):
@@ -222,7 +225,7 @@ def score_command(args: argparse.Namespace) -> int:
         print(f'warning: {warning}', file=sys.stderr)
     if args.plot is not None:
         from hrbr_fuzzy_nav.evaluation.bag_plot import plot_run  # noqa: PLC0415 - with --plot
-        from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
+        from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415 - keeps --help fast
 
         law = bag.law or 'law not recorded'
         plot_runs(
