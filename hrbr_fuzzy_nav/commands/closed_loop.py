@@ -27,6 +27,9 @@ from hrbr_fuzzy_nav.commands.run import (
 )
 from hrbr_fuzzy_nav.control.registry import make_law
 from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.geometry.course import load_course
+from hrbr_fuzzy_nav.paper import COURSE_NUMBERS, TABLE_10
+from hrbr_fuzzy_nav.params import resolve_speed
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -47,6 +50,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         description='Start jackal_sim, hrbr_controller and hrbr_evaluator as three processes '
         'over DDS, wait for the course to finish, and print the evaluator score.',
     )
+    _add_run_arguments(parser)
+    _add_output_arguments(parser)
+    add_anchoring_arguments(parser)
+    add_geofence_argument(parser)
+    parser.set_defaults(handler=closed_loop_command)
+
+
+def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add what is run: the course, the laws, the simulator's model, pacing, speed and delay."""
     parser.add_argument(
         '--course',
         default=DEFAULT_COURSE,
@@ -93,6 +105,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='simulator vehicle config or preset (e.g. config/kinematic_real.yaml with '
         '--model kinematic; default: the shipped one for the model)',
     )
+
+
+def _add_output_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add where the run goes and how it reports: the folder, the domain, plot, JSON, timeout."""
     parser.add_argument(
         '--out',
         type=Path,
@@ -118,9 +134,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         '--timeout', type=float, default=1800.0, help='wall-clock limit [s] (default 1800)'
     )
-    add_anchoring_arguments(parser)
-    add_geofence_argument(parser)
-    parser.set_defaults(handler=closed_loop_command)
 
 
 def check_arguments(args: argparse.Namespace) -> None:
@@ -130,9 +143,6 @@ def check_arguments(args: argparse.Namespace) -> None:
         InputError: a number out of range, an unloadable course, or an ``--out`` that is not
             a folder; the message names the option.
     """
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
-
     if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0.0):
         # 0 would be the simulator's "as fast as possible" without lockstep: it free-runs ahead
         # of the controller, and the robot leaves the course (issue 17 §6).
@@ -170,7 +180,7 @@ def check_arguments(args: argparse.Namespace) -> None:
 
 def closed_loop_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav closed-loop`` for each law, then print (and plot) the scores."""
-    from hrbr_fuzzy_nav.closed_loop import run_closed_loop  # noqa: PLC0415
+    from hrbr_fuzzy_nav.closed_loop import run_closed_loop  # noqa: PLC0415 - keeps --help fast
 
     check_arguments(args)
     args.course_frame = course_frame_argument(args)
@@ -228,8 +238,6 @@ def closed_loop_command(args: argparse.Namespace) -> int:
 
 def format_closed_loop_table(course: str, model: str, results: Sequence[ClosedLoopResult]) -> str:
     """Each law's paper metrics, with the paper's simulated numbers when the course is its own."""
-    from hrbr_fuzzy_nav.paper import COURSE_NUMBERS, TABLE_10  # noqa: PLC0415
-
     name = Path(course).stem
     paper = TABLE_10.get((COURSE_NUMBERS[name], 'sim')) if name in COURSE_NUMBERS else None
     lines = [
@@ -274,9 +282,8 @@ def _plot(
     from hrbr_fuzzy_nav.evaluation.bag_plot import plot_run  # noqa: PLC0415 - keeps --help fast
     from hrbr_fuzzy_nav.evaluation.bag_reader import read_bag  # noqa: PLC0415 - keeps --help fast
     from hrbr_fuzzy_nav.evaluation.bag_score import resolve_placement  # noqa: PLC0415 - idem
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.geometry.placement import place_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415
+    from hrbr_fuzzy_nav.geometry.placement import place_course  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.plotting import plot_runs  # noqa: PLC0415 - keeps --help fast
 
     bags = [read_bag(r.bag_path) for r in results]
     loaded = load_course(course)
