@@ -12,6 +12,7 @@ import sys
 
 from hrbr_fuzzy_nav.commands.law_options import add_law_options, law_values_from_args
 from hrbr_fuzzy_nav.commands.outputs import add_force_argument, check_output_dir
+from hrbr_fuzzy_nav.commands.tune import load_course_spec, load_presets
 from hrbr_fuzzy_nav.errors import InputError
 
 __all__ = ['register']
@@ -65,8 +66,7 @@ def sensitivity_command(args: argparse.Namespace) -> int:
         raise InputError(msg)
     choice = law_values_from_args(args)
     base = choice.record()
-    from hrbr_fuzzy_nav.commands.tune import load_course_spec, load_presets  # noqa: PLC0415
-    from hrbr_fuzzy_nav.tuning.sensitivity import (  # noqa: PLC0415
+    from hrbr_fuzzy_nav.tuning.sensitivity import (  # noqa: PLC0415 - keeps --help fast
         format_sensitivity,
         run_sensitivity,
         wide_intervals,

@@ -7,6 +7,8 @@ See :mod:`hrbr_fuzzy_nav.tuning` (issue 11). Courses are shipped names, YAML pat
 from __future__ import annotations
 
 import argparse
+from contextlib import nullcontext
+from dataclasses import replace
 import math
 from pathlib import Path
 import shlex
@@ -19,13 +21,20 @@ from hrbr_fuzzy_nav.commands.outputs import (
     check_output_dir,
     check_output_file,
 )
+from hrbr_fuzzy_nav.comparison.execute import dask_executor
+from hrbr_fuzzy_nav.control.fuzzy import write_fis
 from hrbr_fuzzy_nav.control.registry import get_law, law_params_yaml
-from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.errors import InputError, ParamError
+from hrbr_fuzzy_nav.geometry.course import load_course
+from hrbr_fuzzy_nav.laws.hrbr_fuzzy import fuzzy_system
+from sim_jackal.vehicles import check_config_model, default_config_path, make_vehicle
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.control.fuzzy.fis import FuzzySystem
     from hrbr_fuzzy_nav.geometry.course import Course
+    from hrbr_fuzzy_nav.tuning.cmaes import TuneProblem, TuneResult
+    from hrbr_fuzzy_nav.tuning.report import ComparisonRow
     from sim_jackal.dynamic.params import JackalParams
     from sim_jackal.kinematic import KinematicParams
 
@@ -50,10 +59,8 @@ def load_course_spec(spec: str) -> Course:
     Raises:
         InputError: a bad ``random:`` seed (course files raise their own CourseError).
     """
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-
     if spec.startswith('random:'):
-        from hrbr_fuzzy_nav.geometry.random_courses import random_course  # noqa: PLC0415
+        from hrbr_fuzzy_nav.geometry.random_courses import random_course  # noqa: PLC0415 - keeps --help fast
 
         text = spec.removeprefix('random:')
         if not text.isdigit():
@@ -67,13 +74,8 @@ def load_presets(
     vehicle_config: Path | None, dynamic_config: Path | None
 ) -> tuple[KinematicParams, JackalParams]:
     """Return the kinematic and dynamic presets (the shipped configs when not given)."""
-    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415
-    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-    from sim_jackal.vehicles import (  # noqa: PLC0415
-        check_config_model,
-        default_config_path,
-        make_vehicle,
-    )
+    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415 - keeps --help fast
+    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415 - keeps --help fast
 
     if vehicle_config is not None:
         check_config_model(
@@ -210,26 +212,69 @@ def _check(args: argparse.Namespace) -> LawParams:
 def tune_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav tune``."""
     base = _check(args)
-    from contextlib import nullcontext  # noqa: PLC0415 - the tuning stack loads after parsing
-
-    from hrbr_fuzzy_nav.comparison.execute import dask_executor  # noqa: PLC0415 - idem
-    from hrbr_fuzzy_nav.errors import ParamError  # noqa: PLC0415 - idem
-    from hrbr_fuzzy_nav.tuning.cmaes import (  # noqa: PLC0415 - idem
-        TuneProblem,
-        budget_message,
-        minimum_budget,
-        tune,
-    )
-    from hrbr_fuzzy_nav.tuning.objective import plant_variants  # noqa: PLC0415 - idem
-    from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415 - idem
+    from hrbr_fuzzy_nav.tuning.report import (  # noqa: PLC0415 - keeps --help fast
         evaluate_before_after,
         holdout_regressions,
-        write_report,
     )
 
     courses = tuple(load_course_spec(c) for c in args.courses)
     holdout = tuple(load_course_spec(c) for c in args.holdout)
     kinematic, dynamic = load_presets(args.vehicle_config, args.dynamic_config)
+    problem, result = _run_tuning(args, base, courses, kinematic, dynamic)
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    _write_tuned(args.output, result.params, result.system, command=shlex.join(sys.argv))
+    print(
+        f'tuned {args.law}: cost {result.cost_nominal:.4f} -> {result.cost_best:.4f} in '
+        f'{result.runs} runs, {result.wall_time_s:.1f} s; wrote {args.output}'
+    )
+    # The hold-out check always runs on the kinematic preset (batched: a second or so); the
+    # report adds the training courses and the dynamic preset.
+    rows = evaluate_before_after(
+        base,
+        result.params,
+        ([(c, 'training') for c in courses] if args.report is not None else [])
+        + [(c, 'hold-out') for c in holdout],
+        kinematic=kinematic,
+        dynamic=None if args.no_dynamic_report or args.report is None else dynamic,
+    )
+    for line in holdout_regressions(rows):
+        print(f'warning: {args.output}: {line}', file=sys.stderr)
+    if args.report is not None:
+        _write_tuning_report(args, base, problem, result, rows)
+        print(f'report: {args.report / "report.md"}')
+    return 0
+
+
+def _run_tuning(
+    args: argparse.Namespace,
+    base: LawParams,
+    courses: tuple[Course, ...],
+    kinematic: KinematicParams,
+    dynamic: JackalParams,
+) -> tuple[TuneProblem, TuneResult]:
+    """Set up the tuning problem from the options and run CMA-ES (on Dask with ``--dask``).
+
+    Args:
+        args: the parsed options.
+        base: the starting record of the law tuned.
+        courses: the training courses.
+        kinematic: the kinematic preset.
+        dynamic: the dynamic preset.
+
+    Returns:
+        The problem and the tuning's outcome.
+
+    Raises:
+        InputError: a budget below one generation, or a parameter the tuner refuses.
+    """
+    from hrbr_fuzzy_nav.tuning.cmaes import (  # noqa: PLC0415 - keeps --help fast
+        TuneProblem,
+        budget_message,
+        minimum_budget,
+        tune,
+    )
+    from hrbr_fuzzy_nav.tuning.objective import plant_variants  # noqa: PLC0415 - keeps --help fast
+
     try:
         problem = TuneProblem(
             base=base,
@@ -261,56 +306,54 @@ def tune_command(args: argparse.Namespace) -> int:
             )
     except ParamError as err:
         raise InputError(str(err)) from None
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    _write_tuned(args.output, result.params, result.system, command=shlex.join(sys.argv))
-    print(
-        f'tuned {args.law}: cost {result.cost_nominal:.4f} -> {result.cost_best:.4f} in '
-        f'{result.runs} runs, {result.wall_time_s:.1f} s; wrote {args.output}'
+    return problem, result
+
+
+def _write_tuning_report(
+    args: argparse.Namespace,
+    base: LawParams,
+    problem: TuneProblem,
+    result: TuneResult,
+    rows: list[ComparisonRow],
+) -> None:
+    """Write the ``--report`` folder: the before/after tables, the figures and the settings.
+
+    Args:
+        args: the parsed options (the report names the courses, presets, seed and budget).
+        base: the starting record of the law tuned.
+        problem: the tuning problem (its plant variants).
+        result: the tuning's outcome.
+        rows: the before/after rows of the training and hold-out courses.
+    """
+    from hrbr_fuzzy_nav.tuning.report import write_report  # noqa: PLC0415 - keeps --help fast
+
+    write_report(
+        args.report,
+        law=args.law,
+        result=result,
+        rows=rows,
+        before=_starting_system(base),
+        command=shlex.join(['hrbr-nav', *sys.argv[1:]]),
+        settings={
+            'training courses': ' '.join(args.courses),
+            'hold-out courses': ' '.join(args.holdout),
+            'model': args.model,
+            'kinematic preset': str(args.vehicle_config or 'config/kinematic.yaml'),
+            'dynamic preset': str(args.dynamic_config or 'config/jackal.yaml'),
+            'plant variants': ', '.join(
+                f'{v.label} (delay {v.delay_offset_s:+.3f} s, speed ×{v.speed_factor:.3f})'
+                for v in problem.variants
+            ),
+            'seed': args.seed,
+            'budget': args.budget,
+        },
     )
-    # The hold-out check always runs on the kinematic preset (batched: a second or so); the
-    # report adds the training courses and the dynamic preset.
-    rows = evaluate_before_after(
-        base,
-        result.params,
-        ([(c, 'training') for c in courses] if args.report is not None else [])
-        + [(c, 'hold-out') for c in holdout],
-        kinematic=kinematic,
-        dynamic=None if args.no_dynamic_report or args.report is None else dynamic,
-    )
-    for line in holdout_regressions(rows):
-        print(f'warning: {args.output}: {line}', file=sys.stderr)
-    if args.report is not None:
-        write_report(
-            args.report,
-            law=args.law,
-            result=result,
-            rows=rows,
-            before=_starting_system(base),
-            command=shlex.join(['hrbr-nav', *sys.argv[1:]]),
-            settings={
-                'training courses': ' '.join(args.courses),
-                'hold-out courses': ' '.join(args.holdout),
-                'model': args.model,
-                'kinematic preset': str(args.vehicle_config or 'config/kinematic.yaml'),
-                'dynamic preset': str(args.dynamic_config or 'config/jackal.yaml'),
-                'plant variants': ', '.join(
-                    f'{v.label} (delay {v.delay_offset_s:+.3f} s, speed ×{v.speed_factor:.3f})'
-                    for v in problem.variants
-                ),
-                'seed': args.seed,
-                'budget': args.budget,
-            },
-        )
-        print(f'report: {args.report / "report.md"}')
-    return 0
 
 
 def _starting_system(base: LawParams) -> FuzzySystem | None:
     """The starting fuzzy system of a law with a ``.fis`` (the membership figure), else None."""
     if not any(spec.name == 'fis_file' for spec in get_law(base.law).full_schema):
         return None
-    from hrbr_fuzzy_nav.laws.hrbr_fuzzy import fuzzy_system  # noqa: PLC0415 - fuzzy law only
-
     return fuzzy_system(base)
 
 
@@ -322,10 +365,6 @@ def _write_tuned(
     The YAML holds the values that differ from the law's defaults and is what
     ``--law-params`` and the controller's ``law_params_file`` read.
     """
-    from dataclasses import replace  # noqa: PLC0415 - writing only
-
-    from hrbr_fuzzy_nav.control.fuzzy import write_fis  # noqa: PLC0415 - writing only
-
     header = f'hrbr-nav tune: {params.law} tuned with CMA-ES\ncommand: {command}'
     if system is not None:
         fis_path = output if output.suffix.lower() == '.fis' else output.with_suffix('.fis')
