@@ -18,10 +18,17 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 from pathlib import Path
+import shlex
+import sys
 from typing import TYPE_CHECKING, Literal
 
+import yaml
+
+from hrbr_fuzzy_nav.commands.outputs import add_force_argument, check_output_file, make_parents
 from hrbr_fuzzy_nav.errors import InputError
+from sim_jackal.vehicles import check_config_model, default_config_path, make_vehicle
 
 if TYPE_CHECKING:
     from hrbr_fuzzy_nav.calibration.fit import ClosedLoopFit
@@ -49,6 +56,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         description='Tools for the sim_jackal vehicle models.',
     )
     commands = parser.add_subparsers(dest='sim_command', required=True, metavar='SIM_COMMAND')
+    _add_calibrate_parser(commands)
+    _add_validate_parser(commands)
+    from hrbr_fuzzy_nav.commands import sim_report  # noqa: PLC0415 - its own module
+
+    sim_report.register(commands)
+
+
+def _add_calibrate_parser(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``sim calibrate``: the step fit's options, then those of ``--from-runs``."""
     calibrate = commands.add_parser(
         'calibrate',
         help='fit the kinematic model to the dynamic model or to a bag',
@@ -74,8 +90,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=DEFAULT_OUTPUT,
         help=f'kinematic config file to write (default {DEFAULT_OUTPUT})',
     )
-    from hrbr_fuzzy_nav.commands.outputs import add_force_argument  # noqa: PLC0415
-
     add_force_argument(calibrate, 'an existing -o preset')
     calibrate.add_argument(
         '--quick',
@@ -96,6 +110,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         'and dt_s are kept); with --from-runs a config of --model, or for --model dynamic '
         'also a kinematic preset (default: built-in defaults / the shipped config)',
     )
+    _add_runs_fit_arguments(calibrate)
+    calibrate.add_argument('--json', action='store_true', help='print one JSON object')
+    calibrate.set_defaults(handler=calibrate_command)
+
+
+def _add_runs_fit_arguments(calibrate: argparse.ArgumentParser) -> None:
+    """Add ``--from-runs`` and the options of the closed-loop fit to real runs."""
     calibrate.add_argument(
         '--from-runs',
         type=Path,
@@ -120,9 +141,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         action='store_true',
         help='with --from-runs: skip the differential-evolution stage (start from --initial)',
     )
-    calibrate.add_argument('--json', action='store_true', help='print one JSON object')
-    calibrate.set_defaults(handler=calibrate_command)
 
+
+def _add_validate_parser(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add ``sim validate``: predict the real runs of a manifest with a vehicle model."""
     validate = commands.add_parser(
         'validate',
         help='predict real runs with a vehicle model and compare',
@@ -153,14 +175,11 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help='PNG: real and simulated paths over the course, and e against distance',
     )
     validate.set_defaults(handler=validate_command)
-    from hrbr_fuzzy_nav.commands import sim_report  # noqa: PLC0415 - its own module
-
-    sim_report.register(commands)
 
 
 def format_calibration(result: CalibrationResult) -> str:
     """Format the fitted parameters and the residuals before/after as aligned text lines."""
-    from hrbr_fuzzy_nav.calibration.protocol import FIT_FIELDS  # noqa: PLC0415 - lazy import
+    from hrbr_fuzzy_nav.calibration.protocol import FIT_FIELDS  # noqa: PLC0415 - scipy: heavy
 
     lines = [f'calibrated against the {result.source}, {result.n_samples} samples']
     lines.append(f'  {"parameter":24s} {"initial":>10s} {"fitted":>10s}')
@@ -180,8 +199,8 @@ def format_calibration(result: CalibrationResult) -> str:
 
 def calibrate_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim calibrate``."""
-    from hrbr_fuzzy_nav.calibration import protocol as calibrate  # noqa: PLC0415 - lazy import
-    from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration import protocol as calibrate  # noqa: PLC0415 - scipy: heavy
+    from sim_jackal.kinematic import KinematicParams  # noqa: PLC0415 - keeps --help fast
 
     if args.from_runs is not None:
         return calibrate_runs_command(args)
@@ -192,8 +211,7 @@ def calibrate_command(args: argparse.Namespace) -> int:
     _check_output(output, force=args.force)
     initial = KinematicParams()
     if args.initial is not None:
-        from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-        from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
+        from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415 - keeps --help fast
 
         vehicle = make_vehicle('kinematic', config_path=args.initial)
         if isinstance(vehicle, KinematicJackal):
@@ -207,8 +225,6 @@ def calibrate_command(args: argparse.Namespace) -> int:
             args.from_bag, odom_topic=args.odom_topic, cmd_topic=args.cmd_topic, initial=initial
         )
     else:
-        from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
-
         name = 'quick' if args.quick else 'full'
         result = calibrate.calibrate_dynamic(
             make_vehicle('dynamic', config_path=args.vehicle_config),
@@ -227,14 +243,10 @@ def calibrate_command(args: argparse.Namespace) -> int:
 
 def _check_output(output: Path, *, force: bool) -> None:
     """A preset is a result: kept unless --force (:mod:`hrbr_fuzzy_nav.commands.outputs`)."""
-    from hrbr_fuzzy_nav.commands.outputs import check_output_file  # noqa: PLC0415
-
     check_output_file(output, '-o', result=True, force=force)
 
 
 def _write(output: Path, text: str, *, force: bool) -> None:
-    from hrbr_fuzzy_nav.commands.outputs import make_parents  # noqa: PLC0415
-
     try:
         with make_parents(output).open('w' if force else 'x', encoding='utf-8') as stream:
             stream.write(text)
@@ -270,12 +282,9 @@ def format_fit(fit: ClosedLoopFit) -> str:
 
 def calibrate_runs_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim calibrate --from-runs RUNS.yaml --model M -o OUT.yaml``."""
-    import shlex  # noqa: PLC0415
-    import sys  # noqa: PLC0415
-
-    from hrbr_fuzzy_nav.calibration.fit import fit_runs  # noqa: PLC0415 - lazy import
-    from hrbr_fuzzy_nav.calibration.presets import preset_text  # noqa: PLC0415
-    from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.fit import fit_runs  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.calibration.presets import preset_text  # noqa: PLC0415 - scipy: heavy
+    from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415 - keeps --help fast
 
     if args.quick or args.from_bag is not None:
         msg = '--from-runs: --quick and --from-bag apply to the step fit, not to --from-runs'
@@ -305,8 +314,6 @@ def calibrate_runs_command(args: argparse.Namespace) -> int:
         max_evaluations=args.max_evaluations or 30,
     )
     command = 'hrbr-nav ' + shlex.join(['sim', 'calibrate', *_argv_tail(args)])
-    import os  # noqa: PLC0415
-
     bags = [os.path.normpath(run.entry.bag) for run in runs]
     text = preset_text(fit, command=command, runs=bags)
     _write(output, text, force=args.force)
@@ -333,8 +340,6 @@ def _argv_tail(args: argparse.Namespace) -> list[str]:
 def _load_initial(model: str, path: Path) -> VehicleParams:
     """The start of a fit: a config of the model, or for the dynamic model a kinematic preset."""
     if model == 'dynamic':
-        import yaml  # noqa: PLC0415
-
         try:
             data = yaml.safe_load(path.read_text(encoding='utf-8'))
         except (OSError, UnicodeDecodeError, yaml.YAMLError) as err:
@@ -346,13 +351,10 @@ def _load_initial(model: str, path: Path) -> VehicleParams:
 
 
 def _load_params(model: str, path: Path) -> VehicleParams:
-    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415
-    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
+    from sim_jackal.dynamic.params import load_jackal_params  # noqa: PLC0415 - keeps --help fast
+    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415 - keeps --help fast
 
     if model == 'dynamic':
-        from sim_jackal.vehicles import check_config_model  # noqa: PLC0415
-
         check_config_model(path, 'dynamic')
         return load_jackal_params(path)
     vehicle = make_vehicle('kinematic', config_path=path)
@@ -362,10 +364,11 @@ def _load_params(model: str, path: Path) -> VehicleParams:
 
 def validate_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim validate``."""
-    from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415 - lazy import
-    from hrbr_fuzzy_nav.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
-    from hrbr_fuzzy_nav.commands.outputs import check_output_file, make_parents  # noqa: PLC0415
-    from sim_jackal.vehicles import default_config_path  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.calibration.validate import (  # noqa: PLC0415 - keeps --help fast
+        compare_run,
+        comparison_table,
+    )
 
     if args.plot is not None:
         check_output_file(args.plot, '--plot')
@@ -383,7 +386,9 @@ def validate_command(args: argparse.Namespace) -> int:
             print(run.describe())
         print(comparison_table(rows, markdown=False))
     if args.plot is not None:
-        from hrbr_fuzzy_nav.calibration.figures import plot_comparisons  # noqa: PLC0415
+        from hrbr_fuzzy_nav.calibration.figures import (  # noqa: PLC0415 - keeps --help fast
+            plot_comparisons,
+        )
 
         plot_comparisons(comparisons, make_parents(args.plot), title=f'{label} vs the real runs')
         if not args.json:
