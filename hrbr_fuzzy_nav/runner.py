@@ -30,7 +30,7 @@ if TYPE_CHECKING:
     from hrbr_fuzzy_nav.control.ramp import SpeedRamp
     from hrbr_fuzzy_nav.geometry.course import Course
     from hrbr_fuzzy_nav.types import FloatArray
-    from sim_jackal.base import VehicleModel
+    from sim_jackal.base import VehicleModel, VehicleState
 
 __all__ = [
     'TRACE_COLUMNS',
@@ -168,9 +168,69 @@ def run_course(
     start = course.start if start is None else start
     state = vehicle.reset(x_m=start.x, y_m=start.y, yaw_rad=start.yaw)
     law.reset(course.waypoints)
+    wall_start = time.perf_counter()
+    rows, abort_reason = _drive(
+        law,
+        vehicle,
+        state,
+        period_s=period_s,
+        max_steps=max_steps,
+        ramp=ramp,
+        geofence=geofence,
+        on_progress=on_progress,
+    )
+    wall_time_s = time.perf_counter() - wall_start
+    trace = np.asarray(rows, dtype=np.float64)
+    return RunResult(
+        course=course.name,
+        law=law.name,
+        model=vehicle.name,
+        control_rate_hz=control_rate_hz,
+        trace=trace,
+        score=_score_trace(
+            trace,
+            course,
+            speed_mps=speed_mps,
+            max_angular_velocity=max_angular_velocity,
+            far_point_k=far_point_k,
+        ),
+        sim_time_s=float(trace[-1, 0]),
+        wall_time_s=wall_time_s,
+        abort_reason=abort_reason,
+    )
+
+
+def _drive(
+    law: PathTracker,
+    vehicle: VehicleModel,
+    state: VehicleState,
+    *,
+    period_s: float,
+    max_steps: int,
+    ramp: SpeedRamp | None,
+    geofence: Geofence | None,
+    on_progress: Callable[[float], None] | None,
+) -> tuple[list[tuple[float, ...]], str]:
+    """Step the closed loop from ``state`` until the course is complete, aborted or timed out.
+
+    The hot loop of the in-process backend: one law step, one trace row and one vehicle step
+    of ``period_s`` per control period.
+
+    Args:
+        law: the law, reset for the course.
+        vehicle: the vehicle, reset to the start pose.
+        state: the vehicle's state after the reset.
+        period_s: the control period [s].
+        max_steps: the last step (the time limit) [1].
+        ramp: speed ramp applied to the law's command; None = off.
+        geofence: abort at the first step whose errors are outside it; None = off.
+        on_progress: called with the simulated time [s] after each vehicle step.
+
+    Returns:
+        One row of :data:`TRACE_COLUMNS` per step, and the abort reason ('' = not aborted).
+    """
     rows: list[tuple[float, ...]] = []
     abort_reason = ''
-    wall_start = time.perf_counter()
     for step in range(max_steps + 1):
         t_s = step * period_s
         command = law.step(
@@ -205,27 +265,34 @@ def run_course(
         state = vehicle.step(command.linear_vel, command.angular_vel, period_s)
         if on_progress is not None:
             on_progress(state.t_s)
-    wall_time_s = time.perf_counter() - wall_start
-    trace = np.asarray(rows, dtype=np.float64)
+    return rows, abort_reason
+
+
+def _score_trace(
+    trace: FloatArray,
+    course: Course,
+    *,
+    speed_mps: float,
+    max_angular_velocity: float,
+    far_point_k: float,
+) -> Score:
+    """Score a run's trace (:data:`TRACE_COLUMNS`) against the course with :func:`score`.
+
+    Args:
+        trace: the run's trace, one row per step.
+        course: the course driven.
+        speed_mps: the commanded speed, for the paper's CCT [m/s].
+        max_angular_velocity: the law's ω limit, for the saturation fraction [rad/s].
+        far_point_k: the segment tracker's far-point factor [1].
+    """
     col = {name: trace[:, i] for i, name in enumerate(TRACE_COLUMNS)}
-    run_score = score(
+    return score(
         Trajectory(t_s=col['t_s'], x_m=col['x_m'], y_m=col['y_m'], yaw_rad=col['yaw_rad']),
         course.waypoints,
         speed_mps=speed_mps,
         commands=CommandLog(t_s=col['t_s'], linear_vel=col['v_cmd'], angular_vel=col['omega_cmd']),
         max_angular_velocity=max_angular_velocity,
         far_point_k=far_point_k,
-    )
-    return RunResult(
-        course=course.name,
-        law=law.name,
-        model=vehicle.name,
-        control_rate_hz=control_rate_hz,
-        trace=trace,
-        score=run_score,
-        sim_time_s=float(trace[-1, 0]),
-        wall_time_s=wall_time_s,
-        abort_reason=abort_reason,
     )
 
 
