@@ -330,29 +330,10 @@ def score(
     Raises:
         InputError: an empty trajectory, a bad speed or limit, or invalid waypoints.
     """
-    if len(trajectory) == 0:
-        msg = 'trajectory: needs at least one sample, got none'
-        raise InputError(msg)
-    if not (math.isfinite(speed_mps) and speed_mps > 0.0):
-        msg = f'speed_mps: must be a finite number > 0, got {speed_mps!r}'
-        raise InputError(msg)
-    if not (math.isfinite(max_angular_velocity) and max_angular_velocity > 0.0):
-        msg = f'max_angular_velocity: must be a finite number > 0, got {max_angular_velocity!r}'
-        raise InputError(msg)
+    _check_score_arguments(trajectory, speed_mps, max_angular_velocity)
     course = check_waypoints(waypoints)
-    tracker = SegmentTracker(course, far_point_k=far_point_k)
-    errors: list[float] = []
-    completed = False
-    for x, y, yaw in zip(
-        trajectory.x_m.tolist(), trajectory.y_m.tolist(), trajectory.yaw_rad.tolist(), strict=True
-    ):
-        state = tracker.update(Pose2D(x, y, yaw))
-        errors.append(state.errors.dist_err_line)
-        if state.complete:
-            completed = True
-            break
-    n_scored = len(errors)
-    e = np.asarray(errors, dtype=np.float64)
+    e, completed = _scored_errors(trajectory, course, far_point_k)
+    n_scored = len(e)
     t_s = trajectory.t_s[:n_scored]
     x_m = trajectory.x_m[:n_scored]
     y_m = trajectory.y_m[:n_scored]
@@ -367,19 +348,12 @@ def score(
     saturation = math.nan
     mean_accel = math.nan
     if commands is not None and len(commands) > 0:
-        moving = np.flatnonzero(commands.linear_vel != 0.0)
-        if moving.size:
-            t_start = float(commands.t_s[moving[0]])
-        # The commands of the scored window: those sent after completion (the stop and its
-        # repeats, while the recorder still runs) are not part of the run.
-        in_window = commands.t_s <= t_s[-1] if completed else np.ones(len(commands), bool)
-        omega = commands.angular_vel[in_window]
-        saturated = np.abs(omega) >= max_angular_velocity - SATURATION_TOLERANCE_RADPS
-        saturation = float(np.mean(saturated)) if omega.size else math.nan
-        dt = np.diff(commands.t_s[in_window])
-        ok = dt > 0.0
-        if np.any(ok):
-            mean_accel = float(np.mean(np.abs(np.diff(omega)[ok] / dt[ok])))
+        t_start, saturation, mean_accel = _command_metrics(
+            commands,
+            t_start,
+            end_s=float(t_s[-1]) if completed else None,
+            max_angular_velocity=max_angular_velocity,
+        )
     completion = float(t_s[-1]) - t_start if completed else math.nan
 
     return Score(
@@ -397,3 +371,81 @@ def score(
         n_samples=len(trajectory),
         n_scored=n_scored,
     )
+
+
+def _check_score_arguments(
+    trajectory: Trajectory, speed_mps: float, max_angular_velocity: float
+) -> None:
+    """Refuse what :func:`score` cannot score (the waypoints are checked apart).
+
+    Raises:
+        InputError: an empty trajectory, or a speed or ω limit that is not a finite number > 0.
+    """
+    if len(trajectory) == 0:
+        msg = 'trajectory: needs at least one sample, got none'
+        raise InputError(msg)
+    if not (math.isfinite(speed_mps) and speed_mps > 0.0):
+        msg = f'speed_mps: must be a finite number > 0, got {speed_mps!r}'
+        raise InputError(msg)
+    if not (math.isfinite(max_angular_velocity) and max_angular_velocity > 0.0):
+        msg = f'max_angular_velocity: must be a finite number > 0, got {max_angular_velocity!r}'
+        raise InputError(msg)
+
+
+def _scored_errors(
+    trajectory: Trajectory, course: FloatArray, far_point_k: float
+) -> tuple[FloatArray, bool]:
+    """Rebuild dist_err_line at each pose with the controller's segment tracker.
+
+    Args:
+        trajectory: the robot's poses.
+        course: the checked waypoints, shape (N, 2) [m].
+        far_point_k: the tracker's far-point factor [1].
+
+    Returns:
+        dist_err_line [m] of the scored window (up to and including the pose at which the
+        course is complete), and whether it was completed.
+    """
+    tracker = SegmentTracker(course, far_point_k=far_point_k)
+    errors: list[float] = []
+    completed = False
+    for x, y, yaw in zip(
+        trajectory.x_m.tolist(), trajectory.y_m.tolist(), trajectory.yaw_rad.tolist(), strict=True
+    ):
+        state = tracker.update(Pose2D(x, y, yaw))
+        errors.append(state.errors.dist_err_line)
+        if state.complete:
+            completed = True
+            break
+    return np.asarray(errors, dtype=np.float64), completed
+
+
+def _command_metrics(
+    commands: CommandLog, t_start: float, *, end_s: float | None, max_angular_velocity: float
+) -> tuple[float, float, float]:
+    """The start time, the saturation fraction and the mean |dω/dt| from the commands sent.
+
+    Args:
+        commands: the commands sent, at least one.
+        t_start: the start time when no command moves the robot [s].
+        end_s: the time of the last scored pose when the course was completed, else None;
+            the commands after it (the stop and its repeats, while the recorder still runs)
+            are not part of the run.
+        max_angular_velocity: the law's |ω| limit [rad/s].
+
+    Returns:
+        (start time [s], saturation fraction [1] or NaN, mean |dω/dt| [rad/s²] or NaN).
+    """
+    moving = np.flatnonzero(commands.linear_vel != 0.0)
+    if moving.size:
+        t_start = float(commands.t_s[moving[0]])
+    in_window = commands.t_s <= end_s if end_s is not None else np.ones(len(commands), bool)
+    omega = commands.angular_vel[in_window]
+    saturated = np.abs(omega) >= max_angular_velocity - SATURATION_TOLERANCE_RADPS
+    saturation = float(np.mean(saturated)) if omega.size else math.nan
+    mean_accel = math.nan
+    dt = np.diff(commands.t_s[in_window])
+    ok = dt > 0.0
+    if np.any(ok):
+        mean_accel = float(np.mean(np.abs(np.diff(omega)[ok] / dt[ok])))
+    return t_start, saturation, mean_accel
