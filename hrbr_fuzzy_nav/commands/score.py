@@ -180,10 +180,7 @@ def score_command(args: argparse.Namespace) -> int:
         resolve_placement,
         score_bag,
     )
-    from hrbr_fuzzy_nav.geometry.placement import (  # noqa: PLC0415 - keeps --help fast
-        place_course,
-        pose_to_mapping,
-    )
+    from hrbr_fuzzy_nav.geometry.placement import place_course, pose_to_mapping  # noqa: PLC0415 - keeps --help fast
 
     value = args.max_angular_velocity
     if not (math.isfinite(value) and value > 0.0):
