@@ -87,10 +87,10 @@ def _calibration(path: Path) -> dict[str, object]:
 
 
 def _paper_rows(runs: tuple[RealRun, ...]) -> list[dict[str, float | str | bool]]:
-    from dataclasses import asdict  # noqa: PLC0415
+    from dataclasses import asdict  # noqa: PLC0415 - keeps --help fast
 
-    from hrbr_fuzzy_nav.calibration.validate import prediction_row  # noqa: PLC0415
-    from hrbr_fuzzy_nav.paper import COURSE_NUMBERS, TABLE_10  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.validate import prediction_row  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.paper import COURSE_NUMBERS, TABLE_10  # noqa: PLC0415 - keeps --help fast
 
     rows: list[dict[str, float | str | bool]] = []
     for run in runs:
@@ -112,18 +112,18 @@ def _paper_rows(runs: tuple[RealRun, ...]) -> list[dict[str, float | str | bool]
 
 def report_command(args: argparse.Namespace) -> int:
     """Run ``hrbr-nav sim report``."""
-    from hrbr_fuzzy_nav.calibration.figures import plot_comparisons  # noqa: PLC0415
-    from hrbr_fuzzy_nav.calibration.fit import leave_one_out  # noqa: PLC0415
-    from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415
-    from hrbr_fuzzy_nav.calibration.validate import compare_run, comparison_table  # noqa: PLC0415
-    from hrbr_fuzzy_nav.commands.outputs import (  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.figures import plot_comparisons  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.calibration.fit import leave_one_out  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.calibration.runs import load_runs  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.calibration.validate import compare_run, comparison_table  # noqa: PLC0415 - keeps --help fast
+    from hrbr_fuzzy_nav.commands.outputs import (  # noqa: PLC0415 - keeps --help fast
         check_output_file,
         make_parents,
     )
     from hrbr_fuzzy_nav.reports.sim_to_real import PageSources, page  # noqa: PLC0415 - keeps --help fast
-    from sim_jackal.dynamic.params import JackalParams, load_jackal_params  # noqa: PLC0415
-    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415
-    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415
+    from sim_jackal.dynamic.params import JackalParams, load_jackal_params  # noqa: PLC0415 - keeps --help fast
+    from sim_jackal.kinematic import KinematicJackal  # noqa: PLC0415 - keeps --help fast
+    from sim_jackal.vehicles import make_vehicle  # noqa: PLC0415 - keeps --help fast
 
     check_output_file(args.docs, '--docs')
     check_output_file(args.figure, '--figure')

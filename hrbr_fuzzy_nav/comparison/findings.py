@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+import shutil
 from typing import TYPE_CHECKING
 
 from hrbr_fuzzy_nav.comparison.plan import BASELINE_LAW, FUZZY_LAW
@@ -41,8 +42,6 @@ def write_results_doc(output: CompareOutput, doc_path: Path, *, command: str) ->
     Returns:
         The files written (the report first).
     """
-    import shutil  # noqa: PLC0415
-
     doc_path = Path(doc_path)
     figure_dir = doc_path.parent / 'figures'
     figure_dir.mkdir(parents=True, exist_ok=True)

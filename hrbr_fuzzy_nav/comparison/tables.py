@@ -31,6 +31,7 @@ from hrbr_fuzzy_nav.comparison.plan import (
     effective_delay_s,
 )
 from hrbr_fuzzy_nav.errors import InputError
+from hrbr_fuzzy_nav.geometry.course import load_course
 from hrbr_fuzzy_nav.paper import (
     COURSE_NUMBERS,
     LOOKAHEAD_SWEEP_SQRT_MSE_M,
@@ -40,6 +41,7 @@ from hrbr_fuzzy_nav.paper import (
     paper_percent_change,
     percent_change,
 )
+from hrbr_fuzzy_nav.params import resolve_speed
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -100,9 +102,7 @@ def _sign(value: float | None) -> int | None:
 
 def _rescore_run_up(result: RunResult, job: Job) -> Score:
     """Score a rolling-start run on the original course, from the first waypoint on."""
-    from hrbr_fuzzy_nav.geometry.course import load_course  # noqa: PLC0415
-    from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score  # noqa: PLC0415
-    from hrbr_fuzzy_nav.params import resolve_speed  # noqa: PLC0415
+    from hrbr_fuzzy_nav.metrics import CommandLog, Trajectory, score  # noqa: PLC0415 - keeps --help fast (compare's parser loads this package)
 
     course = load_course(job.course)
     past = np.flatnonzero(result.column('segment') >= 1.0)
@@ -201,7 +201,7 @@ def _robot_rows(
     default model, and the :data:`ROBOT_PRESET_VARIANT` runs when the variants were run;
     ``source`` says which (``paper``, ``default``, ``preset``) and ``run`` is the course.
     """
-    from hrbr_fuzzy_nav.calibration.validate import prediction_row  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.validate import prediction_row  # noqa: PLC0415 - keeps --help fast (compare's parser loads this package)
 
     preset = next(v for v in VARIANTS if v.name == ROBOT_PRESET_VARIANT)
     sources = (
@@ -492,7 +492,7 @@ def format_table_md(table: Mapping[str, object]) -> str:
 
 def _robot_section(table: Mapping[str, object]) -> list[str]:
     """The ``robot`` rows as ``hrbr-nav sim validate``'s table (empty if there are none)."""
-    from hrbr_fuzzy_nav.calibration.validate import comparison_table  # noqa: PLC0415
+    from hrbr_fuzzy_nav.calibration.validate import comparison_table  # noqa: PLC0415 - keeps --help fast (compare's parser loads this package)
 
     robot = table.get('robot', [])
     assert isinstance(robot, list)  # noqa: S101

@@ -22,9 +22,10 @@ ALLOWED: frozenset[str] = frozenset(
         # (sim_jackal/dynamic/jackal.py DynamicJackal.step, the other hot loop, is under the
         # limit by this count and left alone too.)
         'sim_jackal/dynamic/contact.py:GroundContact.generalized_force',
-        # Page builders, moved to hrbr_fuzzy_nav/reports/ by the lead.
-        'hrbr_fuzzy_nav/commands/sim_report.py:_page',
-        'hrbr_fuzzy_nav/commands/sim_report.py:_odometry_section',
+        # Page builders: one Markdown list of the page's sections each, to be split by section
+        # (the next step of issue 17 §4; the page generators are now in hrbr_fuzzy_nav/reports/).
+        'hrbr_fuzzy_nav/reports/sim_to_real.py:page',
+        'hrbr_fuzzy_nav/reports/sim_to_real.py:_odometry_section',
         'hrbr_fuzzy_nav/comparison/findings.py:_findings',
     }
 )

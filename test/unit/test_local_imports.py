@@ -23,15 +23,7 @@ NOQA = re.compile(r'#\s*noqa:\s*[A-Z0-9, ]*PLC0415(?P<rest>.*)$')
 REASON = re.compile(r'^[A-Z0-9, ]*\s+-\s+\S')
 """What follows ``PLC0415`` (other codes may follow it): `` - `` and a reason."""
 
-PENDING: frozenset[str] = frozenset(
-    {
-        # Being moved or edited by the lead (issue 17 restructuring); each must still have a
-        # local import without a reason, so the entry is removed once they say why.
-        'hrbr_fuzzy_nav/commands/sim_report.py',
-        'hrbr_fuzzy_nav/comparison/findings.py',
-        'hrbr_fuzzy_nav/comparison/tables.py',
-    }
-)
+PENDING: frozenset[str] = frozenset()
 """Files whose local imports may still lack a reason, for now."""
 
 
