@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hrbr_fuzzy_nav.control.base import Diagnostics, LawDefinition
+from hrbr_fuzzy_nav.control.base import LawDefinition
 from hrbr_fuzzy_nav.control.fuzzy import (
     CompiledFis,
     FuzzySystem,
@@ -98,14 +98,12 @@ class HrbrFuzzyLaw(TrackedLaw):
             else self._fis.evaluate_with_fired(state.errors.as_fis_inputs())
         )
         angular_vel = saturate(raw, self._max_angular_velocity)
-        self._diagnostics = Diagnostics(
-            errors=state.errors,
-            segment=state.segment,
+        self._diagnose(
+            state,
             aim_point=(float(state.far_point[0]), float(state.far_point[1])),
+            raw=raw,
+            angular_vel=angular_vel,
             fired_rules=fired,
-            complete=state.complete,
-            saturated=angular_vel != raw,
-            unsaturated_angular_vel=raw,
         )
         if state.complete:
             return STOP

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hrbr_fuzzy_nav.control.base import Diagnostics, LawDefinition
+from hrbr_fuzzy_nav.control.base import LawDefinition
 from hrbr_fuzzy_nav.control.pure_pursuit import DEFAULT_LOOKAHEAD_DISTANCE, PurePursuit
 from hrbr_fuzzy_nav.errors import ParamError
 from hrbr_fuzzy_nav.laws.tracked import STOP, TrackedLaw
@@ -84,14 +84,11 @@ class PurePursuitLaw(TrackedLaw):
         """Return MATLAB's pure pursuit (v, ω) for ``pose``; zero once the course is complete."""
         state = self._track(pose)
         out = self._pursuit.compute(pose.x, pose.y, pose.yaw)
-        self._diagnostics = Diagnostics(
-            errors=state.errors,
-            segment=state.segment,
+        self._diagnose(
+            state,
             aim_point=(float(out.lookahead_point[0]), float(out.lookahead_point[1])),
-            fired_rules=(),
-            complete=state.complete,
-            saturated=out.angular_vel != out.unsaturated_angular_vel,
-            unsaturated_angular_vel=out.unsaturated_angular_vel,
+            raw=out.unsaturated_angular_vel,
+            angular_vel=out.angular_vel,
         )
         if state.complete:
             return STOP

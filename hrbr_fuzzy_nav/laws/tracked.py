@@ -10,12 +10,13 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from hrbr_fuzzy_nav.control.base import Diagnostics
 from hrbr_fuzzy_nav.errors import ControlError
 from hrbr_fuzzy_nav.geometry.tracking import SegmentTracker, TrackingState
 from hrbr_fuzzy_nav.types import Command
 
 if TYPE_CHECKING:
-    from hrbr_fuzzy_nav.control.base import Diagnostics, LawParams
+    from hrbr_fuzzy_nav.control.base import LawParams
     from hrbr_fuzzy_nav.types import FloatArray, Pose2D
 
 __all__ = ['STOP', 'TrackedLaw', 'check_pose', 'saturate']
@@ -67,6 +68,26 @@ class TrackedLaw:
             raise ControlError(msg)
         check_pose(pose)
         return self._tracker.update(pose)
+
+    def _diagnose(
+        self,
+        state: TrackingState,
+        *,
+        aim_point: tuple[float, float],
+        raw: float,
+        angular_vel: float,
+        fired_rules: tuple[int, ...] = (),
+    ) -> None:
+        """Record the step's diagnostics: the tracker state, the aim point, ω before and after."""
+        self._diagnostics = Diagnostics(
+            errors=state.errors,
+            segment=state.segment,
+            aim_point=aim_point,
+            fired_rules=fired_rules,
+            complete=state.complete,
+            saturated=angular_vel != raw,
+            unsaturated_angular_vel=raw,
+        )
 
     @property
     def diagnostics(self) -> Diagnostics:

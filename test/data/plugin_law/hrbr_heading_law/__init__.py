@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from hrbr_fuzzy_nav.control.base import Diagnostics, LawDefinition
+from hrbr_fuzzy_nav.control.base import LawDefinition
 from hrbr_fuzzy_nav.laws.tracked import STOP, TrackedLaw, saturate
 from hrbr_fuzzy_nav.schema import ParamSpec
 from hrbr_fuzzy_nav.types import Command
@@ -40,14 +40,11 @@ class HeadingPdLaw(TrackedLaw):
             + self.params.number('gain_cross_track') * errors.dist_err_line
         )
         angular_vel = saturate(raw, self.params.max_angular_velocity)
-        self._diagnostics = Diagnostics(
-            errors=errors,
-            segment=state.segment,
+        self._diagnose(
+            state,
             aim_point=(float(state.far_point[0]), float(state.far_point[1])),
-            fired_rules=(),
-            complete=state.complete,
-            saturated=angular_vel != raw,
-            unsaturated_angular_vel=raw,
+            raw=raw,
+            angular_vel=angular_vel,
         )
         if state.complete:
             return STOP
